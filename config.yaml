@@ -1,0 +1,23 @@
+# loosejam workflow configuration. Every key is described, with its allowed range and
+# default, in src/loosejam/schemas/config.schema.yaml; unknown keys are errors.
+# All quantities are dimensionless (lengths in units of the large diameter d_l).
+# Write floats in exponent form with a dot (1.0e-5): YAML reads 1e-5 as a string.
+
+grid:
+  size_ratio: [0.75, 0.80, 0.85, 0.90, 0.95, 1.0]      # R_r = d_s / d_l, in (0, 1]
+  x_small: [0.0, 0.02, 0.05, 0.10, 0.15, 0.20, 0.30, 0.50, 0.70, 1.0]  # X_s, in [0, 1]
+
+theory:
+  phi_cp: 0.74          # Z = 12 at phi_CP fixes g0 (pi/sqrt(18) = 0.7404805 is an option)
+  z_target: 6.0         # phi_RCP solves Z(phi) = z_target
+  rules_phi_mono: 0.64  # phi_J1 of the Santos et al. (2014) rule
+  closures:             # label -> closure; Figure 1 uses 'original' and 'fitted'
+    original: {kind: bmcsl_modified, n_l: 1.0, n_s: 1.0}
+    fitted: {kind: bmcsl_modified, n_l: 0.40, n_s: 0.85}   # Figure 1 caption's assignment
+    bmcsl: {kind: bmcsl}
+    percus_yevick: {kind: percus_yevick}
+  fine_grid:
+    n_size_ratio: 201
+    n_x_small: 201
+    size_ratio_min: 0.5
+    x_small_min: 1.0e-4

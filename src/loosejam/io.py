@@ -1,0 +1,135 @@
+"""The dataset schema of loosejam, in one place: variable names, units, attributes.
+
+Every netCDF file the pipeline writes goes through ``write_dataset`` so that the
+attributes (CF-style ``long_name``/``units``, provenance) are uniform. netCDF
+attributes cannot hold dicts, bools or None: configs are stored as JSON strings
+and booleans as ints.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import xarray as xr
+
+from . import __version__
+
+PAPER_REFERENCE = (
+    "S. Suo, C. Zhai, M. Xu, M. Kamlah, Y. Gan, 'An unexplored valley of binary packing: "
+    "The loose jamming state'"
+)
+
+#: long_name and units of every variable and coordinate the pipeline writes.
+VARIABLES: dict[str, dict[str, str]] = {
+    "Rr": {"long_name": "size ratio R_r = d_s/d_l", "units": "1"},
+    "Xs": {"long_name": "mole fraction of small spheres X_s", "units": "1"},
+    "Rr_fine": {"long_name": "size ratio R_r = d_s/d_l (fine grid)", "units": "1"},
+    "Xs_fine": {"long_name": "mole fraction of small spheres X_s (fine grid)", "units": "1"},
+    "closure": {"long_name": "contact-value closure and exponent set", "units": "1"},
+    "seed": {"long_name": "random seed of the initial configuration", "units": "1"},
+    "phi_s": {"long_name": "volume fraction of small spheres phi_s", "units": "1"},
+    "phi_s_fine": {"long_name": "volume fraction of small spheres phi_s (fine grid)",
+                   "units": "1"},
+    "phi_rcp": {"long_name": "random close packing fraction phi_RCP^b (theory, Z = target)",
+                "units": "1"},
+    "phi_rcp_mono": {"long_name": "one-species phi_RCP^m of the same closure", "units": "1"},
+    "delta": {"long_name": "relative excess Delta = (phi_RCP^b - phi_RCP^m)/phi_RCP^m, Eq. 13",
+              "units": "1"},
+    "phi_rcp_fine": {"long_name": "phi_RCP^b on the fine grid", "units": "1"},
+    "delta_fine": {"long_name": "Delta on the fine grid", "units": "1"},
+    "closure_kind": {"long_name": "closure family (bmcsl, bmcsl_modified, percus_yevick)",
+                     "units": "1"},
+    "n_l": {"long_name": "exponent n_l of the large-large added term, Eq. 9", "units": "1"},
+    "n_s": {"long_name": "exponent n_s of the small-small added term, Eq. 10", "units": "1"},
+    "santos_phi_j": {"long_name": "phi_J by Santos et al., PRE 89, 040302(R) (2014)",
+                     "units": "1"},
+    "santos_delta": {"long_name": "Delta by Santos et al. (2014)", "units": "1"},
+    "santos_delta_fine": {"long_name": "Delta by Santos et al. (2014), fine grid", "units": "1"},
+    "desmond_weeks_phi_rcp": {"long_name": "phi_RCP by Desmond & Weeks, PRE 90, 022204 (2014)",
+                              "units": "1"},
+    "desmond_weeks_delta": {"long_name": "Delta by Desmond & Weeks (2014)", "units": "1"},
+    "desmond_weeks_delta_fine": {"long_name": "Delta by Desmond & Weeks (2014), fine grid",
+                                 "units": "1"},
+}
+
+
+def apply_schema(ds: xr.Dataset) -> xr.Dataset:
+    """Attach ``long_name``/``units`` to every known variable; raise on unknown ones.
+
+    Raises:
+        KeyError: a variable or coordinate not in ``VARIABLES`` (add it there first,
+            so the schema stays the one place that defines names).
+    """
+    ds = ds.copy()
+    for name in list(ds.variables):
+        if name not in VARIABLES:
+            raise KeyError(f"variable {name!r} is not in loosejam.io.VARIABLES")
+        ds[name].attrs.update(VARIABLES[name])
+    return ds
+
+
+def git_commit(path: str | os.PathLike[str] = ".") -> str:
+    """The commit of the working tree at ``path`` ("+dirty" if modified), or "unknown"."""
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=path, capture_output=True, text=True, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=path, capture_output=True, text=True, check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return commit + ("+dirty" if dirty else "")
+
+
+def library_versions() -> str:
+    """Versions of the numerical libraries, as one netCDF-safe string."""
+    import numba
+    import numpy
+    import scipy
+
+    return (
+        f"numpy {numpy.__version__}; scipy {scipy.__version__}; numba {numba.__version__}; "
+        f"xarray {xr.__version__}"
+    )
+
+
+def provenance_attrs(title: str, config: Mapping[str, Any] | None = None) -> dict[str, str]:
+    """Global attributes every loosejam dataset carries."""
+    attrs = {
+        "Conventions": "CF-1.8",
+        "title": title,
+        "references": PAPER_REFERENCE,
+        "source": f"loosejam {__version__}",
+        "git_commit": git_commit(Path(__file__).parent),
+        "library_versions": library_versions(),
+    }
+    if config is not None:
+        attrs["config_json"] = json.dumps(config, sort_keys=True, default=str)
+    return attrs
+
+
+def write_dataset(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
+    """Write ``ds`` to netCDF4 atomically (temp file + rename: nothing half-written).
+
+    Units: as in ``VARIABLES``. Raises KeyError for variables missing from the schema.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ds = apply_schema(ds)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

@@ -1,0 +1,93 @@
+"""config.yaml validation: defaults fill, bad values stop with the key and the range."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from loosejam.config import ConfigError, load_config, validate_config
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_default_config_is_valid_and_complete():
+    config = load_config(ROOT / "config.yaml")
+    assert config["theory"]["closures"]["fitted"] == {
+        "kind": "bmcsl_modified", "n_l": 0.40, "n_s": 0.85
+    }
+    assert validate_config({}) == validate_config({"grid": {}, "theory": {}})
+
+
+def test_defaults_fill_nested_closure_exponents():
+    config = validate_config({"theory": {"closures": {"cs": {"kind": "bmcsl"}}}})
+    assert config["theory"]["closures"] == {"cs": {"kind": "bmcsl", "n_l": 1.0, "n_s": 1.0}}
+
+
+BAD_CONFIGS = [
+    ({"grid": {"size_ratio": [0.0, 0.5]}}, "grid.size_ratio.0", "exclusiveMinimum=0"),
+    ({"grid": {"size_ratio": [1.01]}}, "grid.size_ratio.0", "maximum=1"),
+    ({"grid": {"x_small": [0.5, 1.5]}}, "grid.x_small.1", "maximum=1"),
+    ({"grid": {"x_small": [-0.1]}}, "grid.x_small.0", "minimum=0"),
+    ({"grid": {"x_small": []}}, "grid.x_small", "minItems=1"),
+    ({"theory": {"phi_cp": "abc"}}, "theory.phi_cp", "type=number"),
+    ({"grid": {"sise_ratio": [0.5]}}, "grid", "sise_ratio"),
+    ({"theory": {"closures": {"x": {"kind": "hnc"}}}}, "theory.closures.x.kind", "enum"),
+    ({"theory": {"closures": {"x": {"kind": "bmcsl", "n_l": 0}}}}, "theory.closures.x.n_l",
+     "exclusiveMinimum"),
+]
+
+
+@pytest.mark.parametrize(("config", "key", "allowed"), BAD_CONFIGS)
+def test_invalid_value_raises_naming_key_and_range(config, key, allowed):
+    with pytest.raises(ConfigError) as info:
+        validate_config(config)
+    assert f"'{key}'" in str(info.value)
+    assert allowed in str(info.value)
+
+
+def _workflow_copy(tmp_path: Path) -> Path:
+    for name in ("Snakefile", "config.yaml"):
+        shutil.copy(ROOT / name, tmp_path / name)
+    for folder in ("scripts", "envs"):
+        shutil.copytree(ROOT / folder, tmp_path / folder)
+    return tmp_path
+
+
+def _snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "1", *args],
+        cwd=workdir, capture_output=True, text=True, timeout=300,
+    )
+
+
+@pytest.mark.parametrize(("config", "key", "allowed"), BAD_CONFIGS[:7])
+def test_workflow_stops_before_any_job_on_invalid_config(tmp_path, config, key, allowed):
+    workdir = _workflow_copy(tmp_path)
+    (workdir / "bad.yaml").write_text(yaml.safe_dump(config))
+    result = _snakemake(workdir, "results/theory.nc", "--configfile", "bad.yaml")
+    assert result.returncode != 0
+    assert f"'{key}'" in result.stderr + result.stdout
+    assert not (workdir / "results").exists()
+
+
+def test_theory_rule_writes_dataset_on_fresh_checkout(tmp_path):
+    import xarray as xr
+
+    workdir = _workflow_copy(tmp_path)
+    (workdir / "small.yaml").write_text(
+        yaml.safe_dump({"theory": {"fine_grid": {"n_size_ratio": 11, "n_x_small": 13}}})
+    )
+    result = _snakemake(workdir, "results/theory.nc", "--configfile", "small.yaml")
+    assert result.returncode == 0, result.stderr
+    with xr.open_dataset(workdir / "results" / "theory.nc") as ds:
+        assert ds.sizes["Rr"] == 6 and ds.sizes["Xs"] == 10
+        assert ds.sizes["Rr_fine"] == 11 and ds.sizes["Xs_fine"] == 13
+        assert list(ds.closure.values) == ["original", "fitted", "bmcsl", "percus_yevick"]
+        assert ds.phi_rcp.attrs["units"] == "1" and "long_name" in ds.delta.attrs
+        assert ds.attrs["Conventions"].startswith("CF") and "config_json" in ds.attrs
+        assert bool(ds.phi_rcp.notnull().all()) and bool(ds.delta_fine.notnull().all())
+        # Mono columns of the coarse grid are exactly the mono value.
+        assert float(abs(ds.delta.sel(Xs=0.0)).max()) < 1e-12
