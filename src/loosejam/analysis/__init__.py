@@ -1,0 +1,80 @@
+"""Observables of one periodic packing: contacts, rattlers, bond order, pair correlation.
+
+Inputs are plain arrays in units of d_l = 1: positions (N, 3), diameters (N,), a box
+(a length or 3 lengths; periodic, orthorhombic), and pairs ``(i, j[, rij])`` with i < j
+and rij = pos_j - pos_i in the minimum image, as the engine's ``loosejam.dem.contacts``
+and ``loosejam.dem.pairs_within`` return them. Every function here is pure; only the
+``*_of_positions`` / ``packing_observables`` conveniences call the engine, lazily.
+
+Modules: ``contacts`` (Z, rattlers, isostaticity), ``order`` (Steinhardt Q6, crystal
+fraction), ``pair_correlation`` (paper Eq. 14, Figure 2), ``observables`` (everything
+per packing in one dataclass), ``lattices`` (FCC, HCP, ideal gas for tests).
+"""
+
+from .contacts import (
+    backbone_contacts,
+    coordination,
+    isostatic_excess,
+    rattlers_per_species,
+    remove_rattlers,
+    z_all,
+    z_backbone,
+)
+from .lattices import fcc, hcp, ideal_gas
+from .observables import (
+    PackingObservables,
+    observables_from_pairs,
+    packing_observables,
+    species_from_diameters,
+)
+from .order import (
+    bond_coherence,
+    bond_harmonics,
+    crystal_fraction,
+    crystal_like,
+    global_bond_order,
+    local_bond_order,
+    local_qlm,
+)
+from .pair_correlation import (
+    cumulative_coordination,
+    pair_correlation,
+    pair_correlation_of_positions,
+    pair_counts,
+    partial_pair_correlation,
+    peak_positions,
+    shell_edges,
+    shell_volumes,
+)
+
+__all__ = [
+    "PackingObservables",
+    "backbone_contacts",
+    "bond_coherence",
+    "bond_harmonics",
+    "coordination",
+    "crystal_fraction",
+    "crystal_like",
+    "cumulative_coordination",
+    "fcc",
+    "global_bond_order",
+    "hcp",
+    "ideal_gas",
+    "isostatic_excess",
+    "local_bond_order",
+    "local_qlm",
+    "observables_from_pairs",
+    "packing_observables",
+    "pair_correlation",
+    "pair_correlation_of_positions",
+    "pair_counts",
+    "partial_pair_correlation",
+    "peak_positions",
+    "rattlers_per_species",
+    "remove_rattlers",
+    "shell_edges",
+    "shell_volumes",
+    "species_from_diameters",
+    "z_all",
+    "z_backbone",
+]
