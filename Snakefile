@@ -2,13 +2,20 @@
 #
 # Table of contents
 #   1. config and its validation (one JSON schema, shipped in the package)
-#   2. theory: phi_RCP of the Zaccone scheme on the simulation grid + a fine grid
-#   3. rule all
+#   2. the DEM fan-out: one `jam` job per unique (R_r, X_s, seed); mono-equivalent
+#      points are simulated once per seed
+#   3. `aggregate`: results/phi_rcp.nc; `theory`: results/theory.nc on the same grid
+#   4. rule all
 # Physics lives in the installed package (src/loosejam); scripts/ only call it.
 
-from snakemake.utils import min_version, validate
+import os
+import sys
+
+import pandas as pd
+from snakemake.utils import Paramspace, min_version, validate
 
 from loosejam.config import schema_path, validate_config
+from loosejam.workflow import jam_points, source_hash, wants_positions
 
 min_version("8.0")
 
@@ -21,20 +28,86 @@ configfile: "config.yaml"
 validate_config(config)
 validate(config, str(schema_path()))
 
+SOURCE = source_hash()
+# Numba's cache belongs to the workflow (git-ignored) and is keyed by the source hash:
+# numba checks only each kernel's own file, so an edit elsewhere would reuse stale code.
+os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(f".numba_cache/{SOURCE}"))
+
+SIMULATION = config["simulation"]
+OUT = config["output_dir"]
+JAM = Paramspace(pd.DataFrame(jam_points(config), columns=["Rr", "Xs", "seed"]),
+                 filename_params="*")
+
+
+wildcard_constraints:
+    Rr=r"[0-9.]+",
+    Xs=r"[0-9.]+",
+    seed=r"[0-9]+",
+
+
+onstart:
+    # Compile (or load) the numba kernels once, before jobs start in parallel.
+    shell(f"{sys.executable} -m loosejam warm")
+
+
+onsuccess:
+    shell(f"tail -n 1 {OUT}/logs/aggregate.log 2>/dev/null || true")
+
 
 rule all:
     default_target: True
     input:
-        "results/theory.nc",
+        f"{OUT}/phi_rcp.nc",
+        f"{OUT}/theory.nc",
+
+
+rule jam:
+    output:
+        f"{OUT}/packings/{JAM.wildcard_pattern}.nc",
+    params:
+        point=JAM.instance,
+        simulation=SIMULATION,
+        save_positions=lambda wc: wants_positions(config, float(wc.Rr), float(wc.Xs)),
+        source=SOURCE,
+    log:
+        f"{OUT}/logs/jam/{JAM.wildcard_pattern}.log",
+    benchmark:
+        f"{OUT}/benchmarks/jam/{JAM.wildcard_pattern}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    conda:
+        "envs/loosejam.yaml"
+    script:
+        "scripts/jam.py"
+
+
+rule aggregate:
+    input:
+        expand(f"{OUT}/packings/{{pattern}}.nc", pattern=JAM.instance_patterns),
+    output:
+        f"{OUT}/phi_rcp.nc",
+    params:
+        config=lambda wildcards: dict(config),
+    log:
+        f"{OUT}/logs/aggregate.log",
+    conda:
+        "envs/loosejam.yaml"
+    script:
+        "scripts/aggregate.py"
 
 
 rule theory:
     output:
-        "results/theory.nc",
+        f"{OUT}/theory.nc",
     params:
-        config=lambda wildcards: {"grid": config["grid"], "theory": config["theory"]},
+        config=lambda wildcards: {
+            "grid": {k: config["grid"][k] for k in ("size_ratio", "x_small")},
+            "theory": config["theory"],
+        },
     log:
-        "logs/theory.log",
+        f"{OUT}/logs/theory.log",
     conda:
         "envs/loosejam.yaml"
     threads: 1

@@ -3,9 +3,30 @@
 # All quantities are dimensionless (lengths in units of the large diameter d_l).
 # Write floats in exponent form with a dot (1.0e-5): YAML reads 1e-5 as a string.
 
+output_dir: results   # every generated file goes below this folder
+
 grid:
   size_ratio: [0.75, 0.80, 0.85, 0.90, 0.95, 1.0]      # R_r = d_s / d_l, in (0, 1]
   x_small: [0.0, 0.02, 0.05, 0.10, 0.15, 0.20, 0.30, 0.50, 0.70, 1.0]  # X_s, in [0, 1]
+  seeds: [1, 2, 3, 4, 5]
+
+simulation:
+  n_particles: 5000      # N spheres per packing
+  law: hertz             # hertz (the paper's) or harmonic
+  protocol: extrapolate  # extrapolate (default), bisect (O'Hern reference), paper (Z = 6 rule)
+  protocol_settings:     # precision knobs; see the README's "Jamming protocols"
+    preparation: quench
+    quench_phi: 0.68
+    force_tol: 1.0e-9
+    pressure_floor: 3.0e-7
+    fit_decades: 1.0
+    steps_per_decade: 3
+  save_positions:        # packings whose positions Figure 2 needs (R_r = 0.85)
+    - {size_ratio: 0.85, x_small: 0.0}
+    - {size_ratio: 0.85, x_small: 0.02}
+    - {size_ratio: 0.85, x_small: 0.05}
+    - {size_ratio: 0.85, x_small: 0.10}
+    - {size_ratio: 0.85, x_small: 0.20}
 
 theory:
   phi_cp: 0.74          # Z = 12 at phi_CP fixes g0 (pi/sqrt(18) = 0.7404805 is an option)

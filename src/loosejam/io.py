@@ -56,6 +56,43 @@ VARIABLES: dict[str, dict[str, str]] = {
     "desmond_weeks_delta": {"long_name": "Delta by Desmond & Weeks (2014)", "units": "1"},
     "desmond_weeks_delta_fine": {"long_name": "Delta by Desmond & Weeks (2014), fine grid",
                                  "units": "1"},
+    # per-packing observables (one jamming job; loosejam.jamming.job)
+    "phi_j": {"long_name": "jamming packing fraction phi_J of the protocol", "units": "1"},
+    "phi_j_err": {"long_name": "protocol uncertainty of phi_J (bisection half-width or "
+                  "fit standard error)", "units": "1"},
+    "phi_final": {"long_name": "packing fraction of the final state", "units": "1"},
+    "pressure": {"long_name": "virial pressure of the final state", "units": "eps d_l-3"},
+    "energy": {"long_name": "elastic energy of the final state", "units": "eps"},
+    "z_all": {"long_name": "mean contact number over all particles", "units": "1"},
+    "z_backbone": {"long_name": "mean contact number of the backbone (rattlers removed)",
+                   "units": "1"},
+    "n_backbone": {"long_name": "number of backbone particles N'", "units": "1"},
+    "n_rattlers": {"long_name": "number of rattlers (< 4 contacts, removed iteratively)",
+                   "units": "1"},
+    "n_rattlers_small": {"long_name": "rattlers among the small spheres", "units": "1"},
+    "n_rattlers_large": {"long_name": "rattlers among the large spheres", "units": "1"},
+    "isostatic_excess": {"long_name": "backbone contacts minus 3(N'-1)+1", "units": "1"},
+    "max_overlap": {"long_name": "largest overlap h = 1 - r/sigma_ij", "units": "1"},
+    "q6": {"long_name": "global Steinhardt bond order Q6 (bonds r < 1.2 sigma_ij)",
+           "units": "1"},
+    "crystal_fraction": {"long_name": "fraction of crystal-like particles "
+                         "(q6 coherence > 0.7 on >= 7 bonds)", "units": "1"},
+    "force_evaluations": {"long_name": "force evaluations spent on the packing", "units": "1"},
+    "cpu_seconds": {"long_name": "CPU time of the protocol (one thread)", "units": "s"},
+    "n_small": {"long_name": "number of small spheres, floor(X_s N + 1/2)", "units": "1"},
+    "status": {"long_name": "status of the packing", "units": "1"},
+    "status_reason": {"long_name": "why a packing is not ok (empty if ok)", "units": "1"},
+    "positions": {"long_name": "particle centres of the final state", "units": "d_l"},
+    "diameters": {"long_name": "particle diameters of the final state", "units": "d_l"},
+    "box": {"long_name": "periodic box side lengths", "units": "d_l"},
+    "particle": {"long_name": "particle index", "units": "1"},
+    "spatial": {"long_name": "Cartesian axis", "units": "1"},
+    # aggregate over seeds (results/phi_rcp.nc; loosejam.workflow.aggregate)
+    "n_ok": {"long_name": "number of seeds with status ok", "units": "1"},
+    "phi_j_mean": {"long_name": "mean phi_J over the seeds with status ok", "units": "1"},
+    "phi_j_sd": {"long_name": "sample standard deviation of phi_J over seeds", "units": "1"},
+    "phi_j_sem": {"long_name": "standard error of the mean phi_J", "units": "1"},
+    "delta_err": {"long_name": "standard error of Delta (independent samples)", "units": "1"},
 }
 
 
@@ -133,3 +170,4 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+

@@ -47,3 +47,174 @@ def write_theory(config: Mapping[str, Any], path: str | Path) -> Path:
         file=sys.stderr,
     )
     return out
+
+
+# --------------------------------------------------------------------------------------
+# DEM fan-out: which packings to simulate, one job, and the aggregate.
+# --------------------------------------------------------------------------------------
+
+#: status flags of the aggregate (the job's flags plus "missing": never ran).
+AGGREGATE_STATUS = {"ok": 0, "not converged": 1, "failed": 2, "missing": 3}
+MONO_POINT = (1.0, 0.0)
+
+
+def canonical_point(size_ratio: float, x_small: float, n_particles: int) -> tuple[float, float]:
+    """The (R_r, X_s) simulated for a grid point: mono-equivalent points map to (1, 0).
+
+    (R_r, 0), (R_r, 1), (1, X_s) and any X_s that rounds to no small or no large
+    sphere at this N are the one-diameter packing (the box scale does not matter).
+    """
+    from .jamming import composition
+
+    if composition(n_particles, size_ratio, x_small).is_mono:
+        return MONO_POINT
+    return (float(size_ratio), float(x_small))
+
+
+def jam_points(config: Mapping[str, Any]) -> list[dict[str, float | int]]:
+    """Unique (Rr, Xs, seed) jobs of the validated config, mono simulated once per seed."""
+    grid, n = config["grid"], config["simulation"]["n_particles"]
+    points = sorted({canonical_point(rr, xs, n) for rr in grid["size_ratio"]
+                     for xs in grid["x_small"]})
+    return [{"Rr": rr, "Xs": xs, "seed": int(seed)} for rr, xs in points
+            for seed in grid["seeds"]]
+
+
+def wants_positions(config: Mapping[str, Any], size_ratio: float, x_small: float) -> bool:
+    """Whether the packing of this (canonical) point must keep its positions (Figure 2)."""
+    n = config["simulation"]["n_particles"]
+    wanted = {canonical_point(p["size_ratio"], p["x_small"], n)
+              for p in config["simulation"]["save_positions"]}
+    return (float(size_ratio), float(x_small)) in wanted
+
+
+def source_hash() -> str:
+    """SHA-256 of the package sources that decide a packing (dem, analysis, jamming).
+
+    Snakemake does not see src/: the jam rule carries this hash in its params so that
+    a kernel change reruns the jobs it affects.
+    """
+    import hashlib
+
+    root = Path(__file__).parent
+    digest = hashlib.sha256()
+    for folder in ("dem", "analysis", "jamming"):
+        for path in sorted((root / folder).rglob("*.py")):
+            digest.update(path.relative_to(root).as_posix().encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def run_jam_job(
+    size_ratio: float, x_small: float, seed: int, simulation: Mapping[str, Any],
+    save_positions: bool, path: str | Path,
+) -> Path:
+    """One jam job of the pipeline: the packing's dataset written atomically to ``path``.
+
+    A packing that does not converge is written with its status; only an exception in
+    the code itself (a bug) makes the job fail.
+    """
+    from .jamming import ProtocolSettings, jam_dataset, jam_packing
+
+    settings = ProtocolSettings.from_mapping(
+        {"protocol": simulation["protocol"], "law": simulation["law"],
+         **simulation["protocol_settings"]}
+    )
+    result = jam_packing(size_ratio, x_small, seed, simulation["n_particles"], settings)
+    ds = jam_dataset(result, save_positions=save_positions)
+    ds.attrs.update(provenance_attrs("loosejam: one jammed packing"))
+    out = write_dataset(ds, path)
+    o = result.outcome
+    print(f"[jam] {o.status}: phi_j={o.phi_j:.7f} cpu={result.cpu_seconds:.1f}s "
+          f"evals={result.force_evaluations} {o.reason}", file=sys.stderr)
+    return out
+
+
+PER_SEED = ("phi_j", "phi_j_err", "phi_final", "pressure", "energy", "z_all", "z_backbone",
+            "n_backbone", "n_rattlers", "n_rattlers_small", "n_rattlers_large",
+            "isostatic_excess", "max_overlap", "q6", "crystal_fraction", "force_evaluations",
+            "cpu_seconds", "n_small")
+
+
+def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Path) -> Path:
+    """Combine per-packing files into results/phi_rcp.nc on the configured grid.
+
+    Per-seed observables on (Rr, Xs, seed); a point whose file is absent is NaN with
+    status "missing", one that did not converge keeps its status and NaN phi_J. Over
+    the seeds with status ok: ``phi_j_mean``, ``phi_j_sem`` (standard error),
+    ``phi_j_sd``, ``n_ok``; ``delta`` = (mean - mono mean)/mono mean with ``delta_err``
+    from the two standard errors (independent samples; mono points give 0 +- 0).
+    Prints the number of points that are not ok.
+    """
+    import numpy as np
+    import xarray as xr
+
+    config = validate_config(config)
+    grid, n = config["grid"], config["simulation"]["n_particles"]
+    rr, xs, seeds = grid["size_ratio"], grid["x_small"], grid["seeds"]
+    loaded = {}
+    for file in files:
+        with xr.open_dataset(file) as ds:
+            key = (float(ds.Rr[0]), float(ds.Xs[0]), int(ds.seed[0]))
+            loaded[key] = {name: ds[name].values.item() for name in [*PER_SEED, "status"]}
+            loaded[key]["status_reason"] = str(ds["status_reason"].values.item())
+    shape = (len(rr), len(xs), len(seeds))
+    data = {name: np.full(shape, np.nan) for name in PER_SEED}
+    status = np.full(shape, AGGREGATE_STATUS["missing"], dtype=np.int8)
+    reason = np.full(shape, "never ran", dtype=object)
+    for a, r in enumerate(rr):
+        for b, x in enumerate(xs):
+            point = canonical_point(r, x, n)
+            for c, seed in enumerate(seeds):
+                found = loaded.get((*point, int(seed)))
+                if found is None:
+                    continue
+                for name in PER_SEED:
+                    data[name][a, b, c] = found[name]
+                status[a, b, c] = found["status"]
+                reason[a, b, c] = found["status_reason"]
+    dims = ("Rr", "Xs", "seed")
+    ds = xr.Dataset({name: (dims, values) for name, values in data.items()},
+                    coords={"Rr": rr, "Xs": xs, "seed": seeds})
+    ds["status"] = (dims, status)
+    ds["status"].attrs.update({
+        "flag_values": np.array(list(AGGREGATE_STATUS.values()), dtype=np.int8),
+        "flag_meanings": " ".join(k.replace(" ", "_") for k in AGGREGATE_STATUS),
+    })
+    ds["status_reason"] = (dims, reason)
+    ok = ds.phi_j.where(ds.status == AGGREGATE_STATUS["ok"])
+    ds["n_ok"] = (ok.notnull().sum("seed")).astype(np.int32)
+    ds["phi_j_mean"] = ok.mean("seed")
+    ds["phi_j_sd"] = ok.std("seed", ddof=1).where(ds.n_ok >= 2)
+    ds["phi_j_sem"] = ds.phi_j_sd / np.sqrt(ds.n_ok.where(ds.n_ok >= 2))
+    mono_index = {"Rr": int(np.argmin(np.abs(np.asarray(rr) - 1.0))), "Xs": 0}
+    mono_cells = [(a, b) for a, r in enumerate(rr) for b, x in enumerate(xs)
+                  if canonical_point(r, x, n) == MONO_POINT]
+    if mono_cells:
+        mono_index = {"Rr": mono_cells[0][0], "Xs": mono_cells[0][1]}
+        mono_mean = ds.phi_j_mean.isel(mono_index)
+        mono_sem = ds.phi_j_sem.isel(mono_index)
+        is_mono = xr.DataArray(
+            np.array([[canonical_point(r, x, n) == MONO_POINT for x in xs] for r in rr]),
+            dims=("Rr", "Xs"),
+        )
+        ds["delta"] = (ds.phi_j_mean - mono_mean) / mono_mean
+        independent = np.sqrt(ds.phi_j_sem**2 + (ds.phi_j_mean / mono_mean) ** 2 * mono_sem**2)
+        ds["delta_err"] = xr.where(is_mono, 0.0, independent / mono_mean).where(
+            ds.delta.notnull()
+        )
+        ds["delta"] = xr.where(is_mono, 0.0, ds.delta).where(ds.phi_j_mean.notnull())
+    else:
+        ds["delta"] = ds.phi_j_mean * np.nan
+        ds["delta_err"] = ds.phi_j_mean * np.nan
+    from .theory import volume_fraction_small
+
+    ds["phi_s"] = (("Rr", "Xs"), volume_fraction_small(*np.meshgrid(rr, xs, indexing="ij")))
+    ds.attrs.update(provenance_attrs("loosejam: phi_J of binary sphere packings (DEM)", config))
+    ds.attrs.update({"n_particles": n, "protocol": config["simulation"]["protocol"],
+                     "law": config["simulation"]["law"]})
+    not_ok = int((status != AGGREGATE_STATUS["ok"]).sum())
+    counts = {k: int((status == v).sum()) for k, v in AGGREGATE_STATUS.items()}
+    print(f"aggregate: {status.size} packings on the grid, {not_ok} not ok {counts}",
+          file=sys.stderr)
+    return write_dataset(ds, path)

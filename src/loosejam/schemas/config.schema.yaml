@@ -7,6 +7,14 @@ type: object
 additionalProperties: false
 default: {}
 properties:
+  output_dir:
+    description: >
+      Folder of every generated file (datasets, packings, logs, benchmarks), relative
+      to the workflow; the CI config uses its own so a reduced run never mixes with
+      the reproduction.
+    type: string
+    minLength: 1
+    default: results
   grid:
     description: The (R_r, X_s) grid shared by the simulations and the theory.
     type: object
@@ -27,6 +35,88 @@ properties:
         uniqueItems: true
         items: {type: number, minimum: 0, maximum: 1}
         default: [0.0, 0.02, 0.05, 0.10, 0.15, 0.20, 0.30, 0.50, 0.70, 1.0]
+      seeds:
+        description: Random seeds of the initial configurations (one packing per seed).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [1, 2, 3, 4, 5]
+  simulation:
+    description: >
+      DEM jamming of every grid point and seed (loosejam.jamming). The protocol knobs
+      under 'protocol_settings' override loosejam.jamming.ProtocolSettings.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_particles:
+        description: Number of spheres N per packing (>= 2).
+        type: integer
+        minimum: 2
+        default: 5000
+      law:
+        description: Contact law (hertz is the paper's; harmonic is the cheap variant).
+        type: string
+        enum: [hertz, harmonic]
+        default: hertz
+      protocol:
+        description: extrapolate (default), bisect (O'Hern reference) or paper (Z = 6 rule).
+        type: string
+        enum: [extrapolate, bisect, paper]
+        default: extrapolate
+      protocol_settings:
+        description: Precision and preparation knobs of the protocol (defaults as in the package).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          preparation: {type: string, enum: [quench, compress], default: quench,
+                        description: "extrapolate: quench to quench_phi, or compress to first jam"}
+          phi_start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.55,
+                      description: Packing fraction of the random start}
+          quench_phi: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.68,
+                       description: "extrapolate/quench: packing fraction quenched to"}
+          force_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-9,
+                      description: FIRE stops at max force < force_tol x mean contact force}
+          energy_tol: {type: number, minimum: 0, default: 1.0e-16,
+                       description: Energy per particle below which a state is unjammed}
+          pressure_floor: {type: number, exclusiveMinimum: 0, default: 3.0e-7,
+                           description: "extrapolate: lowest pressure of the decompression"}
+          fit_decades: {type: number, exclusiveMinimum: 0, default: 1.0,
+                        description: "extrapolate: decades of pressure above the floor fitted"}
+          steps_per_decade: {type: integer, minimum: 1, default: 3,
+                             description: "extrapolate: decompression steps per pressure decade"}
+          max_dphi: {type: number, exclusiveMinimum: 0, default: 0.01,
+                     description: "extrapolate: largest decompression step in phi"}
+          dphi_start: {type: number, exclusiveMinimum: 0, default: 2.0e-3,
+                       description: "bisect/compress: first compression step in phi"}
+          bisect_tol: {type: number, exclusiveMinimum: 0, default: 2.0e-5,
+                       description: "bisect: stop when the bracket is narrower than this"}
+          strain_step: {type: number, exclusiveMinimum: 0, default: 2.0e-4,
+                        description: "paper: relative compression of L_z per step once jammed"}
+          max_steps: {type: integer, minimum: 1, default: 2000000,
+                      description: FIRE iterations allowed per minimisation}
+          max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
+                                  description: Budget per packing; past it status is not converged}
+      save_positions:
+        description: >
+          Grid points whose final positions are stored (Figure 2 needs R_r = 0.85 at the
+          X_s of its panels), as a list of {size_ratio, x_small}.
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [size_ratio, x_small]
+          properties:
+            size_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
+            x_small: {type: number, minimum: 0, maximum: 1}
+        default:
+          - {size_ratio: 0.85, x_small: 0.0}
+          - {size_ratio: 0.85, x_small: 0.02}
+          - {size_ratio: 0.85, x_small: 0.05}
+          - {size_ratio: 0.85, x_small: 0.10}
+          - {size_ratio: 0.85, x_small: 0.20}
   theory:
     description: Zaccone scheme with modified BMCSL contact values (paper Eqs. 1-13).
     type: object

@@ -1,0 +1,159 @@
+"""Damped dynamics: velocity Verlet with the scene's effects (e.g. viscous damping).
+
+Scheme: leapfrog form of velocity Verlet (Allen & Tildesley, 2nd ed., Sec. 3.2),
+m = 1: v <- v + dt F / 2 (first step only), then per step x <- x + dt v, forces,
+v <- v + dt F (the closing and the next opening half kick fused), and a final
+v <- v - dt F / 2 to report full-step velocities. Velocity-dependent effects
+(damping) see the half-step velocity, as LAMMPS ``fix viscous``: first order in
+gamma dt. One force pass and one update pass per step, like FIRE.
+Units: dt in t0 = sqrt(m d_l^2 / eps), energies eps.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from loosejam.dem.fire import _max_disp2, _max_growth, prepare_cache
+from loosejam.dem.forces import PAIR_BLOCK, evaluate_sorted, force_pass
+from loosejam.dem.neighbours import rebuild
+from loosejam.dem.scene import Scene
+from loosejam.dem.state import State
+
+__all__ = ["DynamicsResult", "dynamics_kernel", "run_dynamics"]
+
+
+@njit(cache=True)
+def dynamics_kernel(
+    x,
+    d,
+    v,
+    f,
+    xref,
+    dref,
+    perm,
+    start,
+    idx,
+    box,
+    skin,
+    law,
+    effects,
+    dt,
+    n_steps,
+    rebuild_first,
+):
+    """Run n_steps of velocity Verlet on cell-sorted arrays (v permuted with x).
+
+    Returns (idx, rebuilds, potential energy, kinetic energy).
+    """
+    n = x.shape[0]
+    n_rebuilds = 0
+    growth = _max_growth(d, dref)
+    if rebuild_first or 2.0 * np.sqrt(_max_disp2(x, xref)) + growth >= skin:
+        idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+        n_rebuilds += 1
+        growth = 0.0
+    f[:, :] = 0.0
+    buf = np.empty((5, PAIR_BLOCK))
+    energy = force_pass(x, d, v, f, start, idx, box, law, effects, buf)[0]
+    for step in range(n_steps):
+        kick = 0.5 * dt if step == 0 else dt
+        u2max = 0.0
+        for i in range(n):
+            vx = v[i, 0] + kick * f[i, 0]
+            vy = v[i, 1] + kick * f[i, 1]
+            vz = v[i, 2] + kick * f[i, 2]
+            px = x[i, 0] + dt * vx
+            py = x[i, 1] + dt * vy
+            pz = x[i, 2] + dt * vz
+            x[i, 0], x[i, 1], x[i, 2] = px, py, pz
+            v[i, 0], v[i, 1], v[i, 2] = vx, vy, vz
+            f[i, 0] = 0.0
+            f[i, 1] = 0.0
+            f[i, 2] = 0.0
+            ux = px - xref[i, 0]
+            uy = py - xref[i, 1]
+            uz = pz - xref[i, 2]
+            u2max = max(u2max, ux * ux + uy * uy + uz * uz)
+        if 2.0 * np.sqrt(u2max) + growth >= skin:
+            idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+            n_rebuilds += 1
+            growth = 0.0
+        energy = force_pass(x, d, v, f, start, idx, box, law, effects, buf)[0]
+    ekin = 0.0
+    if n_steps > 0:
+        for i in range(n):
+            for a in range(3):
+                v[i, a] += 0.5 * dt * f[i, a]
+                ekin += 0.5 * v[i, a] * v[i, a]
+    else:
+        for i in range(n):
+            for a in range(3):
+                ekin += 0.5 * v[i, a] * v[i, a]
+    return idx, n_rebuilds, energy, ekin
+
+
+@dataclass(frozen=True)
+class DynamicsResult:
+    """Outcome of :func:`run_dynamics`: potential and kinetic energy (eps), pressure
+    and stress (contact virial, eps/d_l^3), steps and Verlet rebuilds."""
+
+    potential_energy: float
+    kinetic_energy: float
+    pressure: float
+    stress: np.ndarray
+    steps: int
+    n_rebuilds: int
+
+
+def run_dynamics(state: State, scene: Scene, *, n_steps: int, dt: float) -> DynamicsResult:
+    """Advance ``state`` by n_steps of velocity Verlet with the scene's effects.
+
+    Units: dt in t0. Creates ``state.velocities`` (zeros) if absent; positions and
+    velocities are updated in place. Damping is an effect of the scene, e.g.
+    ``Scene.from_config({"effects": [{"name": "viscous_damping", "gamma": 0.5}]})``.
+    Raises ValueError (naming the argument) for n_steps < 0, dt <= 0, or a box side
+    <= 2 max(d).
+    """
+    if int(n_steps) != n_steps or n_steps < 0:
+        raise ValueError(f"n_steps must be an integer >= 0, got {n_steps}")
+    if not np.isfinite(dt) or dt <= 0.0:
+        raise ValueError(f"dt must be finite and > 0, got {dt}")
+    cache, rebuild_first = prepare_cache(state, scene.skin)
+    if state.velocities is None:
+        state.velocities = np.zeros((state.n, 3))
+    v = np.ascontiguousarray(state.velocities[cache.perm])
+    f = np.zeros((state.n, 3))
+    law = scene.law_record()
+    cache.idx, n_rebuilds, _, ekin = dynamics_kernel(
+        cache.x,
+        cache.d,
+        v,
+        f,
+        cache.xref,
+        cache.dref,
+        cache.perm,
+        cache.start,
+        cache.idx,
+        cache.box,
+        cache.skin,
+        law,
+        scene.effect_records(),
+        float(dt),
+        int(n_steps),
+        rebuild_first,
+    )
+    cache.store(state.positions)
+    state.velocities[cache.perm] = v
+    state._neighbours = cache
+    ev = evaluate_sorted(cache, law)
+    return DynamicsResult(
+        potential_energy=ev.energy,
+        kinetic_energy=float(ekin),
+        pressure=ev.pressure,
+        stress=ev.stress,
+        steps=int(n_steps),
+        n_rebuilds=int(n_rebuilds),
+    )

@@ -1,0 +1,216 @@
+"""Optional effects: what a scene may add to the bare contact-law step.
+
+Abstraction. An *effect* is a module that defines
+
+1. a parameter record, a ``typing.NamedTuple`` subclass (its fields are the effect's
+   parameters and, if it needs any, its state arrays);
+2. ``from_config(dict) -> record``, validating its keys;
+3. plain-Python hook implementations that numba compiles into the kernels:
+
+   * ``particle_force(eff, i, x, v, f)``: add a force to ``f[i]`` once the contact
+     forces on particle i are complete (damping, gravity, walls);
+   * ``pair_force(eff, i, j, dx, dy, dz, r, sigma, x, v) -> (fx, fy, fz)``: an extra
+     force on j from i (on i the opposite) for every pair in contact (r < sigma), with
+     (dx, dy, dz) = x_j - x_i (minimum image). Friction with tangential history goes
+     here, its history arrays living in the record;
+
+4. one call ``register_effect(EffectSpec(...))``, and one import line in this file.
+
+How the engine specialises. The kernels take the scene's effects as a tuple of these
+records. ``apply_particle_forces(effects, ...)`` and ``apply_pair_forces(...)`` are
+numba ``@overload`` functions, resolved while the kernel is compiled from the *types*
+in the tuple: for the empty tuple (the frictionless jamming scene) they expand to
+nothing, and ``has_pair_forces(effects)`` is the compile-time constant False, so the
+pair branch is folded away by LLVM. A scene's kernel is therefore a separate
+specialisation (visible in ``kernel.signatures``, e.g. ``Tuple(())`` vs.
+``UniTuple(ViscousDamping(float64 x 1), 1)``) that contains exactly the named effects,
+and is cached on disk by numba (``cache=True``) like any other signature.
+
+Limits (honest): an effect that keeps per-contact history also needs remapping when
+the Verlet list is rebuilt; that hook does not exist yet and must be added once, in
+:mod:`loosejam.dem.neighbours`, by the first such effect. Effects add forces only;
+energies and pressures report the contact law alone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from numba import literal_unroll, types
+from numba.extending import overload
+
+__all__ = [
+    "EFFECTS",
+    "EffectSpec",
+    "apply_pair_forces",
+    "apply_particle_forces",
+    "has_pair_forces",
+    "make_effect",
+    "register_effect",
+]
+
+
+@dataclass(frozen=True)
+class EffectSpec:
+    """Registration record of an effect (see the module docstring)."""
+
+    name: str
+    params_type: type
+    from_config: Callable[[Mapping[str, Any]], Any]
+    needs_velocities: bool = False
+    dynamics_only: bool = False
+    particle_force: Callable | None = None
+    pair_force: Callable | None = None
+
+
+EFFECTS: dict[str, EffectSpec] = {}
+_BY_TYPE: dict[type, EffectSpec] = {}
+
+
+def register_effect(spec: EffectSpec) -> None:
+    """Make an effect available to scenes under ``spec.name``.
+
+    The record class must be importable by name (a module of a package, not
+    ``__main__``): numba's on-disk cache index pickles the record types of all
+    compiled specialisations, and every process that loads it must find them.
+    Raises ValueError otherwise.
+    """
+    module = getattr(spec.params_type, "__module__", "__main__")
+    if module == "__main__" or not module.startswith("loosejam."):
+        raise ValueError(
+            f"effect {spec.name!r}: record class must live in an importable loosejam "
+            f"module, not {module!r} (numba's cache index pickles its type)"
+        )
+    EFFECTS[spec.name] = spec
+    _BY_TYPE[spec.params_type] = spec
+
+
+def make_effect(name: str, config: Mapping[str, Any]):
+    """Build the parameter record of effect ``name`` from its config mapping.
+
+    Raises ValueError (naming ``effects``) for an unknown effect name.
+    """
+    if name not in EFFECTS:
+        raise ValueError(f"effects: unknown effect {name!r}, known: {sorted(EFFECTS)}")
+    return EFFECTS[name].from_config(config)
+
+
+def spec_of(record) -> EffectSpec:
+    """The registration of an effect record."""
+    return _BY_TYPE[type(record)]
+
+
+def _spec_of_type(ty) -> EffectSpec | None:
+    if isinstance(ty, types.BaseNamedTuple):
+        return _BY_TYPE.get(ty.instance_class)
+    return None
+
+
+# The Python bodies of the stubs below serve NUMBA_DISABLE_JIT=1 runs; compiled
+# kernels use the overloads, resolved from the record types at compile time.
+
+
+def _particle_force(eff, i, x, v, f):
+    hook = spec_of(eff).particle_force
+    if hook is not None:
+        hook(eff, i, x, v, f)
+
+
+@overload(_particle_force)
+def _ov_particle_force(eff, i, x, v, f):
+    spec = _spec_of_type(eff)
+    if spec is None:
+        return None
+    if spec.particle_force is None:
+        return lambda eff, i, x, v, f: None
+    return spec.particle_force
+
+
+def apply_particle_forces(effects, i, x, v, f):
+    """Add every effect's particle force to f[i]."""
+    for eff in effects:
+        _particle_force(eff, i, x, v, f)
+
+
+@overload(apply_particle_forces)
+def _ov_apply_particle_forces(effects, i, x, v, f):
+    if not isinstance(effects, types.BaseTuple):
+        return None
+    if len(effects) == 0:
+        return lambda effects, i, x, v, f: None
+
+    def impl(effects, i, x, v, f):
+        for eff in literal_unroll(effects):
+            _particle_force(eff, i, x, v, f)
+
+    return impl
+
+
+def has_pair_forces(effects):
+    """Compile-time constant: does any effect in the tuple define a pair force?"""
+    return any(spec_of(e).pair_force is not None for e in effects)
+
+
+@overload(has_pair_forces)
+def _ov_has_pair_forces(effects):
+    if not isinstance(effects, types.BaseTuple):
+        return None
+    flag = any((s := _spec_of_type(t)) is not None and s.pair_force is not None for t in effects)
+    if flag:
+        return lambda effects: True
+    return lambda effects: False
+
+
+def _pair_force(eff, i, j, dx, dy, dz, r, sigma, x, v):
+    hook = spec_of(eff).pair_force
+    if hook is None:
+        return 0.0, 0.0, 0.0
+    return hook(eff, i, j, dx, dy, dz, r, sigma, x, v)
+
+
+@overload(_pair_force)
+def _ov_pair_force(eff, i, j, dx, dy, dz, r, sigma, x, v):
+    spec = _spec_of_type(eff)
+    if spec is None:
+        return None
+    if spec.pair_force is None:
+        return lambda eff, i, j, dx, dy, dz, r, sigma, x, v: (0.0, 0.0, 0.0)
+    return spec.pair_force
+
+
+def apply_pair_forces(effects, i, j, dx, dy, dz, r, sigma, x, v):
+    """Sum of the effects' pair forces on j from i."""
+    fx = fy = fz = 0.0
+    for eff in effects:
+        gx, gy, gz = _pair_force(eff, i, j, dx, dy, dz, r, sigma, x, v)
+        fx += gx
+        fy += gy
+        fz += gz
+    return fx, fy, fz
+
+
+@overload(apply_pair_forces)
+def _ov_apply_pair_forces(effects, i, j, dx, dy, dz, r, sigma, x, v):
+    if not isinstance(effects, types.BaseTuple):
+        return None
+    if len(effects) == 0:
+        return lambda effects, i, j, dx, dy, dz, r, sigma, x, v: (0.0, 0.0, 0.0)
+
+    def impl(effects, i, j, dx, dy, dz, r, sigma, x, v):
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        for eff in literal_unroll(effects):
+            gx, gy, gz = _pair_force(eff, i, j, dx, dy, dz, r, sigma, x, v)
+            fx += gx
+            fy += gy
+            fz += gz
+        return fx, fy, fz
+
+    return impl
+
+
+# Built-in effects register themselves on import; a new effect adds one line here.
+from loosejam.dem.effects import viscous_damping  # noqa: E402, F401

@@ -1,0 +1,316 @@
+"""FIRE 2.0 energy minimisation, the whole loop inside one compiled kernel.
+
+Algorithm: Guenole et al., Comput. Mater. Sci. 175, 109584 (2020), Algorithm 2
+(after Bitzek et al., PRL 97, 170201 (2006)), semi-implicit Euler, as in LAMMPS
+``min_style fire``. Per iteration, with P = F.v from the current forces:
+
+* P > 0: after N_delay such steps in a row, dt <- min(f_inc dt, dt_max),
+  alpha <- f_alpha alpha;
+* P <= 0: (after the first N_delay steps) dt <- f_dec dt unless below dt_min,
+  alpha <- alpha_0; half step back x <- x - dt v / 2; v <- 0. Stop after
+  ``max_uphill`` such steps in a row;
+* kick v <- v + dt F / m, mix v <- (1 - alpha) v + alpha |v| F/|F| (|v| after the
+  kick), drift x <- x + dt v.
+
+Displacement cap: the step used for kick and drift is dt_eff = min(dt,
+max_displacement / v_bound), with v_bound an upper bound of the largest particle
+speed after kick and mixing, computed from reductions already at hand (no extra
+pass). This keeps heavy-overlap starts from blowing up.
+
+Fusion: one force pass (contact forces, effects and the FIRE sums F.v, F.F, v.v and
+max|F_i|, taken as each particle's force completes) and one update pass (half step
+back, kick, mixing, drift, displacement for the rebuild rule, zeroing F) per step.
+
+Convergence: max_i |F_i| < force_tol * <|F_ij|> (mean contact force magnitude) with
+``relative_force_tol`` (default), else max_i |F_i| < force_tol; or energy per
+particle < energy_tol (default 1e-16: the packing is unjammed). m = 1.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from loosejam.dem.forces import PAIR_BLOCK, evaluate_sorted, force_pass
+from loosejam.dem.neighbours import NeighbourCache, rebuild
+from loosejam.dem.scene import Scene
+from loosejam.dem.state import State, check_box_fits
+
+__all__ = ["MinimiseResult", "fire_kernel", "minimise", "prepare_cache"]
+
+REASONS = ("max_steps", "force", "energy", "uphill")
+
+
+@njit(cache=True)
+def _max_growth(d, dref):
+    g = 0.0
+    for i in range(d.shape[0]):
+        g = max(g, d[i] - dref[i])
+    return g
+
+
+@njit(cache=True)
+def _max_disp2(x, xref):
+    u2 = 0.0
+    for i in range(x.shape[0]):
+        dx = x[i, 0] - xref[i, 0]
+        dy = x[i, 1] - xref[i, 1]
+        dz = x[i, 2] - xref[i, 2]
+        u2 = max(u2, dx * dx + dy * dy + dz * dz)
+    return u2
+
+
+@njit(cache=True)
+def fire_kernel(
+    x,
+    d,
+    v,
+    f,
+    xref,
+    dref,
+    perm,
+    start,
+    idx,
+    box,
+    skin,
+    law,
+    effects,
+    fc,
+    max_steps,
+    force_tol,
+    relative,
+    energy_tol,
+    rebuild_first,
+):
+    """Run FIRE 2.0 on cell-sorted arrays; see the module docstring.
+
+    Returns (idx, steps, force evaluations, rebuilds, reason code, energy,
+    sum |F_ij|, contacts, max |F_i|^2); idx may be reallocated by a rebuild.
+    """
+    n = x.shape[0]
+    n_rebuilds = 0
+    growth = _max_growth(d, dref)
+    if rebuild_first or 2.0 * np.sqrt(_max_disp2(x, xref)) + growth >= skin:
+        idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+        n_rebuilds += 1
+        growth = 0.0
+    v[:, :] = 0.0
+    f[:, :] = 0.0
+    buf = np.empty((5, PAIR_BLOCK))
+    energy, fsum, ncont, pfv, ff, vv, fmax2 = force_pass(
+        x, d, v, f, start, idx, box, law, effects, buf
+    )
+    n_eval = 1
+    dt = fc.dt_start
+    alpha = fc.alpha_start
+    n_pos = 0
+    n_neg = 0
+    dt_prev = 0.0
+    vmax = 0.0
+    reason = 0
+    step = 0
+    inv_n = 1.0 / n
+    while True:
+        if energy * inv_n < energy_tol:
+            reason = 2
+            break
+        if relative:
+            threshold = force_tol * fsum / ncont if ncont > 0 else 0.0
+        else:
+            threshold = force_tol
+        fmax = np.sqrt(fmax2)
+        if fmax < threshold:
+            reason = 1
+            break
+        if step >= max_steps:
+            break
+        if pfv > 0.0:
+            n_pos += 1
+            n_neg = 0
+            if n_pos > fc.n_delay:
+                dt = min(dt * fc.f_inc, fc.dt_max)
+                alpha *= fc.f_alpha
+            reset = False
+        else:
+            n_pos = 0
+            n_neg += 1
+            if n_neg > fc.max_uphill:
+                reason = 3
+                break
+            if not (fc.initial_delay and step < fc.n_delay):
+                if dt * fc.f_dec >= fc.dt_min:
+                    dt *= fc.f_dec
+                alpha = fc.alpha_start
+            reset = True
+        fnorm = np.sqrt(ff)
+        inv_fnorm = 1.0 / fnorm if fnorm > 0.0 else 0.0
+        # Speed bound after kick and mixing; both grow with dt, so the bound at the
+        # nominal dt also bounds the step at any smaller dt_eff.
+        if reset:
+            vb = dt * fmax
+        else:
+            vpost = np.sqrt(max(vv + 2.0 * dt * pfv + dt * dt * ff, 0.0))
+            vb = (1.0 - alpha) * (vmax + dt * fmax) + alpha * vpost * fmax * inv_fnorm
+        dte = dt
+        if vb * dt > fc.max_displacement:
+            dte = fc.max_displacement / vb
+        if reset:
+            vpost = dte * fnorm
+        else:
+            vpost = np.sqrt(max(vv + 2.0 * dte * pfv + dte * dte * ff, 0.0))
+        mix_a = 1.0 - alpha
+        mix_b = alpha * vpost * inv_fnorm
+        back = 0.5 * dt_prev if reset else 0.0
+        keep = 0.0 if reset else 1.0
+        u2max = 0.0
+        v2max = 0.0
+        for i in range(n):
+            fx, fy, fz = f[i, 0], f[i, 1], f[i, 2]
+            vx, vy, vz = v[i, 0], v[i, 1], v[i, 2]
+            px = x[i, 0] - back * vx
+            py = x[i, 1] - back * vy
+            pz = x[i, 2] - back * vz
+            vx = mix_a * (keep * vx + dte * fx) + mix_b * fx
+            vy = mix_a * (keep * vy + dte * fy) + mix_b * fy
+            vz = mix_a * (keep * vz + dte * fz) + mix_b * fz
+            px += dte * vx
+            py += dte * vy
+            pz += dte * vz
+            x[i, 0], x[i, 1], x[i, 2] = px, py, pz
+            v[i, 0], v[i, 1], v[i, 2] = vx, vy, vz
+            f[i, 0] = 0.0
+            f[i, 1] = 0.0
+            f[i, 2] = 0.0
+            ux = px - xref[i, 0]
+            uy = py - xref[i, 1]
+            uz = pz - xref[i, 2]
+            u2max = max(u2max, ux * ux + uy * uy + uz * uz)
+            v2max = max(v2max, vx * vx + vy * vy + vz * vz)
+        dt_prev = dte
+        vmax = np.sqrt(v2max)
+        step += 1
+        if 2.0 * np.sqrt(u2max) + growth >= skin:
+            idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+            n_rebuilds += 1
+            growth = 0.0
+        energy, fsum, ncont, pfv, ff, vv, fmax2 = force_pass(
+            x, d, v, f, start, idx, box, law, effects, buf
+        )
+        n_eval += 1
+    return idx, step, n_eval, n_rebuilds, reason, energy, fsum, ncont, fmax2
+
+
+@dataclass(frozen=True)
+class MinimiseResult:
+    """Outcome of :func:`minimise`.
+
+    energy (eps), energy_per_particle, pressure and stress (3, 3) (eps/d_l^3, positive
+    in compression), max_force and mean_contact_force (eps/d_l), n_contacts, steps
+    (FIRE iterations), force_evaluations, n_rebuilds (Verlet), converged and reason
+    ("force", "energy", "max_steps" or "uphill").
+    """
+
+    energy: float
+    energy_per_particle: float
+    pressure: float
+    stress: np.ndarray
+    max_force: float
+    mean_contact_force: float
+    n_contacts: int
+    steps: int
+    force_evaluations: int
+    n_rebuilds: int
+    converged: bool
+    reason: str
+
+
+def prepare_cache(state: State, skin: float) -> tuple[NeighbourCache, bool]:
+    """The state's neighbour cache loaded with its current arrays, and whether to rebuild.
+
+    A cache is reused when N, skin and box are unchanged; the kernel then applies the
+    displacement-and-growth rule. Raises ValueError if a box side <= 2 max(d).
+    """
+    check_box_fits(state.box, float(np.max(state.diameters)))
+    cache = state._neighbours
+    if (
+        cache is None
+        or cache.x.shape[0] != state.n
+        or cache.skin != skin
+        or not np.array_equal(cache.box, state.box)
+    ):
+        cache = NeighbourCache.empty(state.positions, state.diameters, state.box, skin)
+        return cache, True
+    cache.load(state.positions, state.diameters)
+    return cache, False
+
+
+def minimise(
+    state: State,
+    scene: Scene | None = None,
+    *,
+    max_steps: int = 100_000,
+    force_tol: float = 1e-9,
+    energy_tol: float = 1e-16,
+    relative_force_tol: bool = True,
+) -> MinimiseResult:
+    """Minimise the energy of ``state`` with FIRE 2.0; positions are updated in place.
+
+    Units: eps, d_l, t0. ``force_tol`` is relative to the mean contact force magnitude
+    unless ``relative_force_tol`` is False (then in eps/d_l); ``energy_tol`` is per
+    particle (eps). FIRE velocities and dt are reset at every call (a new packing
+    fraction starts from rest). The Verlet list is kept on the state and reused while
+    valid. Dynamics-only effects of the scene (damping) are not applied.
+    Raises ValueError (naming the argument) for max_steps < 0, negative tolerances,
+    or a box side <= 2 max(d).
+    """
+    scene = Scene() if scene is None else scene
+    if int(max_steps) != max_steps or max_steps < 0:
+        raise ValueError(f"max_steps must be an integer >= 0, got {max_steps}")
+    for name, val in (("force_tol", force_tol), ("energy_tol", energy_tol)):
+        if not np.isfinite(val) or val < 0.0:
+            raise ValueError(f"{name} must be finite and >= 0, got {val}")
+    cache, rebuild_first = prepare_cache(state, scene.skin)
+    law = scene.law_record()
+    v = np.zeros((state.n, 3))
+    f = np.zeros((state.n, 3))
+    out = fire_kernel(
+        cache.x,
+        cache.d,
+        v,
+        f,
+        cache.xref,
+        cache.dref,
+        cache.perm,
+        cache.start,
+        cache.idx,
+        cache.box,
+        cache.skin,
+        law,
+        scene.effect_records(minimisation=True),
+        scene.fire.constants(),
+        int(max_steps),
+        float(force_tol),
+        bool(relative_force_tol),
+        float(energy_tol),
+        rebuild_first,
+    )
+    cache.idx, steps, n_eval, n_rebuilds, reason, _, fsum, ncont, fmax2 = out
+    cache.store(state.positions)
+    state._neighbours = cache
+    ev = evaluate_sorted(cache, law)
+    return MinimiseResult(
+        energy=ev.energy,
+        energy_per_particle=ev.energy / state.n,
+        pressure=ev.pressure,
+        stress=ev.stress,
+        max_force=float(np.sqrt(fmax2)),
+        mean_contact_force=float(fsum / ncont) if ncont else 0.0,
+        n_contacts=ev.n_contacts,
+        steps=int(steps),
+        force_evaluations=int(n_eval),
+        n_rebuilds=int(n_rebuilds),
+        converged=reason in (1, 2),
+        reason=REASONS[reason],
+    )

@@ -1,0 +1,370 @@
+"""Neighbours: a uniform cell grid, spatial sorting and a half Verlet list (CSR).
+
+Cell grid. Each box side L_a is cut into n_a = floor(L_a / w_min) cells with
+w_min = (largest contact distance) + skin = max(d) + skin, so any pair within its
+list cutoff sits in the same or an adjacent cell (27-cell stencil). Where a side has
+fewer than 3 cells the stencil along that side collapses to its distinct cells (1 or
+2), which is the all-pairs loop along that side; with all sides below 3 cells it is
+the plain all-pairs loop. Pairs use the minimum image, so every box side must exceed
+twice the largest diameter (checked at the edge).
+
+Spatial sort. At every build the particles are renumbered in cell order (counting
+sort, cells x-fastest), so that neighbours are close in memory. The kernels work on
+the sorted arrays; ``perm[k]`` is the original index of sorted particle k.
+
+Verlet half list. Row i of the CSR list (``start[i]:start[i+1]`` in ``idx``) holds the
+j > i with r_ij < sigma_ij + skin at build time (sigma_ij = (d_i + d_j)/2). Because
+rows are processed in increasing i and only hold j > i, the force on i is complete
+after row i: the force pass fuses per-particle work (effects, FIRE sums) into it.
+
+Rebuild rule (stays correct when diameters or box change). A pair missing from the
+list had r >= sigma_b + skin at build. After displacements u_i and a diameter growth
+delta_d_i = d_i - d_i(build), it can only touch if
+2 max|u| + max(0, max delta_d) >= skin, since r >= r_b - |u_i| - |u_j| and
+sigma_ij - sigma_b <= max delta_d. The list is rebuilt when this holds. Any box change
+invalidates the list (the grid and the minimum image depend on it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from loosejam.dem.state import as_box, as_diameters, as_positions, check_box_fits
+
+__all__ = ["NeighbourCache", "build_list", "contacts", "pairs_within"]
+
+
+@njit(cache=True)
+def wrap_positions(x, box):
+    """Wrap positions into [0, L) in place."""
+    n = x.shape[0]
+    for i in range(n):
+        for a in range(3):
+            side = box[a]
+            y = x[i, a] - side * np.floor(x[i, a] / side)
+            # floor can leave y == side for tiny negative x after rounding
+            if y >= side:
+                y -= side
+            x[i, a] = y
+
+
+@njit(cache=True)
+def grid_shape(box, w_min):
+    """Cells per side, floor(L / w_min) but at least 1."""
+    nx = max(1, int(np.floor(box[0] / w_min)))
+    ny = max(1, int(np.floor(box[1] / w_min)))
+    nz = max(1, int(np.floor(box[2] / w_min)))
+    return nx, ny, nz
+
+
+@njit(cache=True)
+def cell_order(x, box, nx, ny, nz, order, cell_start):
+    """Counting sort of wrapped positions by cell; fills order (new -> old) and cell_start."""
+    n = x.shape[0]
+    ncell = nx * ny * nz
+    cid = np.empty(n, dtype=np.int64)
+    cell_start[:] = 0
+    for i in range(n):
+        cx = min(int(x[i, 0] * (nx / box[0])), nx - 1)
+        cy = min(int(x[i, 1] * (ny / box[1])), ny - 1)
+        cz = min(int(x[i, 2] * (nz / box[2])), nz - 1)
+        c = (cz * ny + cy) * nx + cx
+        cid[i] = c
+        cell_start[c + 1] += 1
+    for c in range(ncell):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:-1].copy()
+    for i in range(n):
+        c = cid[i]
+        order[fill[c]] = i
+        fill[c] += 1
+
+
+@njit(cache=True)
+def _stencil_cells(n):
+    """Wrapped neighbour-cell coordinates, (k, n): row a holds (c + off_a) mod n.
+
+    Offsets are (-1, 0, 1) for n >= 3, the distinct (0, 1) for n = 2 and (0,) for
+    n = 1 (the all-pairs fallback along that side). Built once per rebuild so that no
+    modulo runs inside the pair loops.
+    """
+    if n >= 3:
+        k = 3
+    else:
+        k = n
+    w = np.empty((k, n), dtype=np.int64)
+    for c in range(n):
+        if n >= 3:
+            w[0, c] = (c - 1 + n) % n
+            w[1, c] = c
+            w[2, c] = (c + 1) % n
+        else:
+            for a in range(k):
+                w[a, c] = (c + a) % n
+    return w
+
+
+@njit(cache=True)
+def half_list(x, d, box, nx, ny, nz, cell_start, skin, start, idx):
+    """Fill the CSR half list of pairs r < (d_i + d_j)/2 + skin; return the pair count.
+
+    x must be cell-sorted (see ``cell_order``). If idx is too short the count is still
+    returned (larger than len(idx)) and the caller reallocates. Per cell, the
+    particles of its stencil cells that can pair with it (index above the cell's
+    first) are copied to a contiguous candidate buffer: one loop per particle instead
+    of 27 short ones.
+    """
+    n = x.shape[0]
+    cap = idx.shape[0]
+    lx, ly, lz = box[0], box[1], box[2]
+    ilx, ily, ilz = 1.0 / lx, 1.0 / ly, 1.0 / lz
+    wx = _stencil_cells(nx)
+    wy = _stencil_cells(ny)
+    wz = _stencil_cells(nz)
+    ncell = nx * ny * nz
+    most = 0
+    for c in range(ncell):
+        most = max(most, cell_start[c + 1] - cell_start[c])
+    ncand = wx.shape[0] * wy.shape[0] * wz.shape[0] * most
+    cx_ = np.empty(ncand)
+    cy_ = np.empty(ncand)
+    cz_ = np.empty(ncand)
+    cd_ = np.empty(ncand)
+    cj_ = np.empty(ncand, dtype=np.int64)
+    ok_ = np.empty(ncand, dtype=np.int64)
+    m = 0
+    for cz in range(nz):
+        for cy in range(ny):
+            for cx in range(nx):
+                c = (cz * ny + cy) * nx + cx
+                first = cell_start[c]
+                last = cell_start[c + 1]
+                if first == last:
+                    continue
+                nc = 0
+                for a in range(wz.shape[0]):
+                    for b in range(wy.shape[0]):
+                        base = (wz[a, cz] * ny + wy[b, cy]) * nx
+                        for e in range(wx.shape[0]):
+                            c2 = base + wx[e, cx]
+                            for j in range(max(cell_start[c2], first + 1), cell_start[c2 + 1]):
+                                cx_[nc] = x[j, 0]
+                                cy_[nc] = x[j, 1]
+                                cz_[nc] = x[j, 2]
+                                cd_[nc] = 0.5 * d[j]
+                                cj_[nc] = j
+                                nc += 1
+                for i in range(first, last):
+                    start[i] = m
+                    xi, yi, zi, hi = x[i, 0], x[i, 1], x[i, 2], 0.5 * d[i] + skin
+                    # SIMD pass over the candidates, then a branch-free append:
+                    # acceptance (~15 %) is too unpredictable for a branch.
+                    for q in range(nc):
+                        dx = cx_[q] - xi
+                        dx -= lx * np.rint(dx * ilx)
+                        dy = cy_[q] - yi
+                        dy -= ly * np.rint(dy * ily)
+                        dz = cz_[q] - zi
+                        dz -= lz * np.rint(dz * ilz)
+                        cut = hi + cd_[q]
+                        ok_[q] = (cj_[q] > i) & (dx * dx + dy * dy + dz * dz < cut * cut)
+                    for q in range(nc):
+                        if m < cap:
+                            idx[m] = cj_[q]
+                        m += ok_[q]
+    start[n] = m
+    return m
+
+
+@njit(cache=True)
+def _permute3(a, order, tmp):
+    n = order.shape[0]
+    for k in range(n):
+        o = order[k]
+        tmp[k, 0] = a[o, 0]
+        tmp[k, 1] = a[o, 1]
+        tmp[k, 2] = a[o, 2]
+    a[:, :] = tmp
+
+
+@njit(cache=True)
+def rebuild(x, d, v, xref, dref, perm, box, skin, start, idx):
+    """Wrap, cell-sort (permuting x, d, v, perm) and rebuild the half list.
+
+    v may have zero rows (no velocities). Sets xref = x and dref = d. Returns the
+    (possibly reallocated) idx array. Allocates: this runs rarely, not per step.
+    """
+    n = x.shape[0]
+    wrap_positions(x, box)
+    dmax = 0.0
+    for i in range(n):
+        dmax = max(dmax, d[i])
+    nx, ny, nz = grid_shape(box, dmax + skin)
+    cell_start = np.empty(nx * ny * nz + 1, dtype=np.int64)
+    order = np.empty(n, dtype=np.int64)
+    cell_order(x, box, nx, ny, nz, order, cell_start)
+    tmp = np.empty((n, 3))
+    _permute3(x, order, tmp)
+    if v.shape[0] == n:
+        _permute3(v, order, tmp)
+    dtmp = d.copy()
+    ptmp = perm.copy()
+    for k in range(n):
+        d[k] = dtmp[order[k]]
+        perm[k] = ptmp[order[k]]
+    m = half_list(x, d, box, nx, ny, nz, cell_start, skin, start, idx)
+    if m > idx.shape[0]:
+        idx = np.empty(m + m // 4 + 16, dtype=np.int32)
+        half_list(x, d, box, nx, ny, nz, cell_start, skin, start, idx)
+    xref[:, :] = x
+    dref[:] = d
+    return idx
+
+
+@njit(cache=True)
+def needs_rebuild(x, xref, d, dref, skin):
+    """The rebuild rule of the module docstring (x, xref in the same unwrapped frame)."""
+    n = x.shape[0]
+    u2 = 0.0
+    grow = 0.0
+    for i in range(n):
+        dx = x[i, 0] - xref[i, 0]
+        dy = x[i, 1] - xref[i, 1]
+        dz = x[i, 2] - xref[i, 2]
+        u2 = max(u2, dx * dx + dy * dy + dz * dz)
+        grow = max(grow, d[i] - dref[i])
+    return 2.0 * np.sqrt(u2) + grow >= skin
+
+
+def estimate_capacity(n: int, box: np.ndarray, cutoff: float) -> int:
+    """Expected half-list length for n particles and the largest pair cutoff (+25 %)."""
+    rho = n / float(np.prod(box))
+    return int(1.25 * 0.5 * n * rho * 4.0 / 3.0 * np.pi * cutoff**3) + 16
+
+
+@dataclass(eq=False)
+class NeighbourCache:
+    """The engine's sorted working copy of a state and its Verlet list.
+
+    Sorted arrays: x (N, 3), d (N,), xref/dref (at build), perm (sorted -> original),
+    CSR list start (N+1,) / idx; box and skin of the build.
+    """
+
+    x: np.ndarray
+    d: np.ndarray
+    xref: np.ndarray
+    dref: np.ndarray
+    perm: np.ndarray
+    start: np.ndarray
+    idx: np.ndarray
+    box: np.ndarray
+    skin: float
+
+    @classmethod
+    def empty(cls, positions: np.ndarray, diameters: np.ndarray, box: np.ndarray, skin: float):
+        n = positions.shape[0]
+        cap = estimate_capacity(n, box, float(np.max(diameters)) + skin)
+        return cls(
+            x=np.array(positions, dtype=np.float64, order="C"),
+            d=np.array(diameters, dtype=np.float64),
+            xref=np.array(positions, dtype=np.float64, order="C"),
+            dref=np.array(diameters, dtype=np.float64),
+            perm=np.arange(n, dtype=np.int64),
+            start=np.zeros(n + 1, dtype=np.int64),
+            idx=np.empty(cap, dtype=np.int32),
+            box=box.copy(),
+            skin=float(skin),
+        )
+
+    def load(self, positions: np.ndarray, diameters: np.ndarray) -> None:
+        """Copy a state's arrays into sorted order, unwrapped into the frame of xref.
+
+        Why the unwrapping: a state written back wrapped into [0, L) must not look
+        like a displacement of a full box side to the rebuild rule.
+        """
+        u = positions[self.perm] - self.xref
+        u -= self.box * np.rint(u / self.box)
+        self.x[:] = self.xref + u
+        self.d[:] = diameters[self.perm]
+
+    def store(self, positions: np.ndarray) -> None:
+        """Write the sorted positions back to a state's array (original order, wrapped)."""
+        y = self.x - self.box * np.floor(self.x / self.box)
+        positions[self.perm] = np.where(y >= self.box, y - self.box, y)
+
+
+def build_list(positions, diameters, box, skin: float) -> NeighbourCache:
+    """A fresh sorted copy and Verlet list of the given configuration (no validation)."""
+    cache = NeighbourCache.empty(positions, diameters, box, skin)
+    empty_v = np.empty((0, 3))
+    cache.idx = rebuild(
+        cache.x,
+        cache.d,
+        empty_v,
+        cache.xref,
+        cache.dref,
+        cache.perm,
+        cache.box,
+        cache.skin,
+        cache.start,
+        cache.idx,
+    )
+    return cache
+
+
+def _pairs_from_cache(cache: NeighbourCache) -> tuple[np.ndarray, np.ndarray]:
+    n = cache.x.shape[0]
+    m = int(cache.start[n])
+    rows = np.repeat(np.arange(n, dtype=np.int64), np.diff(cache.start))
+    i = cache.perm[rows]
+    j = cache.perm[cache.idx[:m].astype(np.int64)]
+    lo = np.minimum(i, j)
+    hi = np.maximum(i, j)
+    key = np.lexsort((hi, lo))
+    return lo[key], hi[key]
+
+
+def contacts(positions, diameters, box, *, tolerance: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Overlapping pairs: int64 arrays (i, j), i < j, r_ij < sigma_ij (1 + tolerance).
+
+    Units: d_l; sigma_ij = (d_i + d_j)/2, r_ij the minimum-image distance. Pairs are
+    sorted by (i, j). ``tolerance`` > 0 counts near-touching pairs (e.g. 1e-9 for an
+    exactly touching lattice). Uses the cell list, O(N).
+    Raises ValueError (naming the argument) for bad shapes, non-positive diameters or
+    box sides, tolerance < 0, or a box side <= 2 max(d).
+    """
+    x = as_positions(positions)
+    d = as_diameters(diameters, x.shape[0])
+    b = as_box(box)
+    if not np.isfinite(tolerance) or tolerance < 0.0:
+        raise ValueError(f"tolerance must be finite and >= 0, got {tolerance}")
+    check_box_fits(b, float(np.max(d)) * (1.0 + tolerance) if d.size else 0.0)
+    if x.shape[0] < 2:
+        return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
+    cache = build_list(x, d * (1.0 + tolerance), b, 0.0)
+    return _pairs_from_cache(cache)
+
+
+def pairs_within(positions, box, cutoff: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """All pairs i < j with minimum-image distance r_ij < cutoff, and their separations.
+
+    Returns (i, j, rij): int64 arrays sorted by (i, j) and the (M, 3) float64
+    minimum-image vectors rij = x_j - x_i. Units: d_l. Uses the cell list, O(N).
+    Raises ValueError (naming the argument) for bad positions or box, or unless
+    0 < cutoff <= min(L)/2 (beyond, a pair would have several images within cutoff).
+    """
+    x = as_positions(positions)
+    b = as_box(box)
+    if not np.isfinite(cutoff) or cutoff <= 0.0 or cutoff > 0.5 * float(np.min(b)):
+        raise ValueError(f"cutoff must be in (0, min(box)/2 = {0.5 * np.min(b):g}], got {cutoff}")
+    if x.shape[0] < 2:
+        e = np.empty(0, dtype=np.int64)
+        return e, e.copy(), np.empty((0, 3))
+    cache = build_list(x, np.zeros(x.shape[0]), b, float(cutoff))
+    i, j = _pairs_from_cache(cache)
+    rij = x[j] - x[i]
+    rij -= b * np.rint(rij / b)
+    return i, j, rij

@@ -1,0 +1,143 @@
+"""Benchmarks of the jamming protocols: ``python -m loosejam.jamming.bench STUDY``.
+
+Studies (each prints one line per packing and name=value summary lines):
+
+* ``precision``: the default protocol against itself with each precision knob
+  tightened one notch (pressure floor / 3, fit over the lowest half decade,
+  force tolerance / 10, one more step per decade); prints the largest per-sample
+  change of phi_J, ``max_abs_change=<value>`` last.
+* ``compare``: ``bisect``, ``extrapolate`` with each preparation, and ``paper`` from
+  the same starts; means, scatter, per-sample offsets to bisect, force evaluations
+  and CPU seconds.
+* ``cost``: the default protocol at ``--n`` (5000): ``median_cpu_seconds=<value>`` last.
+* ``physics``: mono and the 50:50 R_r = 1/1.4 mixture: mean phi_J, backbone Z, Q6.
+
+Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs").
+All CPU times are of one thread (``time.process_time``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+
+import numpy as np
+
+from .job import jam_packing
+from .protocols import ProtocolSettings
+
+NOTCHES = {
+    "base": {},
+    "floor/3": {"pressure_floor": ProtocolSettings().pressure_floor / 3},
+    "fit_half_decade": {"fit_decades": 0.5},
+    "force_tol/10": {"force_tol": ProtocolSettings().force_tol / 10},
+    "steps_per_decade+1": {"steps_per_decade": ProtocolSettings().steps_per_decade + 1},
+}
+PROTOCOL_VARIANTS = {
+    "bisect": {"protocol": "bisect"},
+    "extrapolate/quench": {"protocol": "extrapolate", "preparation": "quench"},
+    "extrapolate/compress": {"protocol": "extrapolate", "preparation": "compress"},
+    "paper": {"protocol": "paper"},
+}
+
+
+def _points(text: str) -> list[tuple[float, float]]:
+    out = []
+    for item in text.split(","):
+        if item == "mono":
+            out.append((1.0, 0.0))
+        else:
+            rr, xs = item.split(":")
+            out.append((float(rr), float(xs)))
+    return out
+
+
+def _run(point, seed, n, values):
+    result = jam_packing(point[0], point[1], seed, n, ProtocolSettings(**values), progress=None)
+    o = result.outcome
+    print(
+        f"Rr={point[0]:.4f} Xs={point[1]:.4f} seed={seed} {values or 'default'}: "
+        f"status={o.status} phi_j={o.phi_j:.7f} err={o.phi_j_err:.1e} "
+        f"z_backbone={result.observables.z_backbone:.4f} q6={result.observables.q6:.4f} "
+        f"crystal={result.observables.crystal_fraction:.3f} evals={result.force_evaluations} "
+        f"cpu={result.cpu_seconds:.1f}",
+        flush=True,
+    )
+    return result
+
+
+def precision(points, seeds, n) -> None:
+    """Per-sample change of phi_J when each knob is tightened one notch."""
+    worst = 0.0
+    for point in points:
+        for seed in seeds:
+            base = _run(point, seed, n, {}).outcome.phi_j
+            for name, values in NOTCHES.items():
+                if name == "base":
+                    continue
+                change = _run(point, seed, n, values).outcome.phi_j - base
+                worst = max(worst, abs(change))
+                print(f"change[{name}] Rr={point[0]} Xs={point[1]} seed={seed}: {change:+.2e}")
+    print(f"max_abs_change={worst:.2e}")
+
+
+def compare(points, seeds, n) -> None:
+    """Protocols from the same starts: phi_J, offsets to bisect, cost."""
+    for point in points:
+        table = {}
+        for name, values in PROTOCOL_VARIANTS.items():
+            table[name] = [_run(point, s, n, values) for s in seeds]
+        ref = np.array([r.outcome.phi_j for r in table["bisect"]])
+        for name, results in table.items():
+            phi = np.array([r.outcome.phi_j for r in results])
+            offset = phi - ref
+            print(
+                f"protocol={name} Rr={point[0]} Xs={point[1]} n={n}: "
+                f"mean={phi.mean():.5f} sd={phi.std(ddof=1):.5f} "
+                f"offset_mean={offset.mean():+.5f} offset_sd={offset.std(ddof=1):.5f} "
+                f"evals_median={statistics.median(r.force_evaluations for r in results):.3g} "
+                f"cpu_median={statistics.median(r.cpu_seconds for r in results):.1f}"
+            )
+
+
+def cost(points, seeds, n) -> None:
+    """Median CPU seconds and force evaluations of the default protocol."""
+    results = [_run(p, s, n, {}) for p in points for s in seeds]
+    print(f"median_force_evaluations={statistics.median(r.force_evaluations for r in results):.4g}")
+    print(f"median_cpu_seconds={statistics.median(r.cpu_seconds for r in results):.1f}")
+
+
+def physics(points, seeds, n) -> None:
+    """Mean phi_J, backbone Z and Q6 per point."""
+    for point in points:
+        results = [_run(point, s, n, {}) for s in seeds]
+        phi = np.array([r.outcome.phi_j for r in results])
+        z = np.array([r.observables.z_backbone for r in results])
+        bound = np.array([6 - 4 / r.observables.n_backbone for r in results])
+        q6 = max(r.observables.q6 for r in results)
+        print(
+            f"physics Rr={point[0]:.4f} Xs={point[1]} n={n}: phi_j_mean={phi.mean():.5f} "
+            f"phi_j_sd={phi.std(ddof=1):.5f} z_backbone_min={z.min():.4f} "
+            f"z_minus_bound_min={(z - bound).min():+.4f} q6_max={q6:.4f}"
+        )
+
+
+STUDIES = {"precision": precision, "compare": compare, "cost": cost, "physics": physics}
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Run one study."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("study", choices=sorted(STUDIES))
+    parser.add_argument("--n", type=int, default=1000)
+    parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8")
+    parser.add_argument("--points", default="mono,0.9:0.1")
+    args = parser.parse_args(argv)
+    seeds = [int(s) for s in args.seeds.split(",")]
+    print(f"study={args.study} n={args.n} seeds={seeds}", file=sys.stderr)
+    STUDIES[args.study](_points(args.points), seeds, args.n)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,418 @@
+"""Protocols that locate the jamming point phi_J of one packing.
+
+Every protocol starts from the same state: uniformly random positions from the seed
+at ``phi_start`` (an infinitely fast quench, O'Hern et al. PRE 68, 011306 (2003)),
+minimised. A state counts as *unjammed* when FIRE brings its energy per particle
+below ``energy_tol`` (1e-16 eps), *jammed* when FIRE converges on forces
+(max |F_i| < force_tol <|F_ij|>) with a higher energy. The protocols:
+
+* ``bisect``: O'Hern bisection. Compress in steps of ``dphi_start``; on the first
+  jammed trial, go back to the last unjammed state and halve the step; always
+  restart from the last unjammed state; stop when the step is below
+  ``bisect_tol``. phi_J is the midpoint of the last unjammed and jammed fractions,
+  its uncertainty half their distance. Expensive: its last minimisations sit at
+  phi_J, where FIRE slows down critically.
+* ``extrapolate``: prepare a jammed state, then decompress in steps with a
+  minimisation each, aiming at pressures spaced ``steps_per_decade`` per decade down
+  to ``pressure_floor``, and fit p^(1/alpha) = a (phi - phi_J) (alpha = 3/2 for
+  Hertz, 1 for harmonic; O'Hern 2003) on the points of the lowest ``fit_decades``.
+  No minimisation sits at phi_J. Preparations (``preparation``):
+  ``quench``: jump from the minimised start straight to ``quench_phi`` (above
+  jamming) and minimise; ``compress``: the bisection's own step compression up to
+  its first jammed state.
+* ``paper``: the paper's rule as written: uniaxial compression along z in strain
+  steps with a minimisation each, until Z over all particles (rattlers included)
+  reaches ``z_target`` = 6; phi is interpolated linearly in Z between the last two
+  steps. It is offered to measure its bias, not as a definition of phi_J.
+
+Units: packing fractions dimensionless; pressure in eps/d_l^3; energies in eps.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field, fields, replace
+from typing import Any
+
+import numpy as np
+
+from ..dem import MinimiseResult, Scene, State, contacts, minimise
+from .packing import set_phi
+
+PROTOCOLS = ("extrapolate", "bisect", "paper")
+PREPARATIONS = ("quench", "compress")
+
+
+@dataclass(frozen=True)
+class ProtocolSettings:
+    """Every knob of the jamming protocols, with the defaults the README justifies.
+
+    Minimiser: ``force_tol`` (relative to the mean contact force), ``energy_tol``
+    (per particle, eps), ``max_steps`` per minimisation, ``max_force_evaluations``
+    in total (the budget; past it the packing is "not converged").
+    Start: ``phi_start``. Compression (bisect, compress preparation): ``dphi_start``,
+    ``bisect_tol``. Extrapolation: ``preparation``, ``quench_phi``,
+    ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``.
+    Paper rule: ``strain_step`` (relative change of L_z per step), ``z_target``.
+
+    Raises ValueError naming the field for an out-of-range value.
+    """
+
+    protocol: str = "extrapolate"
+    law: str = "hertz"
+    phi_start: float = 0.55
+    force_tol: float = 1e-9
+    energy_tol: float = 1e-16
+    max_steps: int = 2_000_000
+    max_force_evaluations: int = 20_000_000
+    skin: float = 0.3
+    # compression (bisect and the 'compress' preparation)
+    dphi_start: float = 2e-3
+    bisect_tol: float = 2e-5
+    # extrapolation
+    preparation: str = "quench"
+    quench_phi: float = 0.68
+    pressure_floor: float = 3e-7
+    steps_per_decade: int = 3
+    fit_decades: float = 1.0
+    max_dphi: float = 0.01
+    # paper rule
+    strain_step: float = 2e-4
+    z_target: float = 6.0
+    # FIRE time step scaled to the contact stiffness (see Driver.minimise)
+    adaptive_dt: bool = True
+    dt_factor: float = 0.05
+    fire: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.protocol not in PROTOCOLS:
+            raise ValueError(f"protocol={self.protocol!r}: must be one of {PROTOCOLS}")
+        if self.preparation not in PREPARATIONS:
+            raise ValueError(f"preparation={self.preparation!r}: must be one of {PREPARATIONS}")
+        if self.law not in ("hertz", "harmonic"):
+            raise ValueError(f"law={self.law!r}: must be 'hertz' or 'harmonic'")
+        for name in ("phi_start", "quench_phi"):
+            value = getattr(self, name)
+            if not (0.0 < value < 1.0):
+                raise ValueError(f"{name}={value!r}: must lie in (0, 1)")
+        for name in ("force_tol", "dphi_start", "bisect_tol", "pressure_floor",
+                     "fit_decades", "max_dphi", "strain_step", "z_target", "skin",
+                     "dt_factor"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name}={value!r}: must be a finite number > 0")
+        for name in ("max_steps", "max_force_evaluations", "steps_per_decade"):
+            value = getattr(self, name)
+            if int(value) != value or value < 1:
+                raise ValueError(f"{name}={value!r}: must be an integer >= 1")
+        if not (0.0 <= self.energy_tol):
+            raise ValueError(f"energy_tol={self.energy_tol!r}: must be >= 0")
+
+    @classmethod
+    def from_mapping(cls, values: dict[str, Any]) -> ProtocolSettings:
+        """Settings from a mapping; unknown keys raise ValueError naming them."""
+        names = {f.name for f in fields(cls)}
+        unknown = set(values) - names
+        if unknown:
+            raise ValueError(f"unknown protocol settings {sorted(unknown)}")
+        return cls(**values)
+
+    def with_(self, **changes: Any) -> ProtocolSettings:
+        """A copy with some fields changed."""
+        return replace(self, **changes)
+
+    @property
+    def law_pressure_floor(self) -> float:
+        """The floor for this law: ``pressure_floor`` is in Hertz units.
+
+        Hertz p ~ h^(3/2), harmonic p ~ h: the harmonic floor with the same overlap
+        scale h is pressure_floor^(2/3). (A harmonic floor of 3e-7 would ask FIRE for
+        forces below the round-off of positions, ~1e-15 d_l times a stiffness of 1.)
+        """
+        if self.law == "hertz":
+            return self.pressure_floor
+        return self.pressure_floor ** (2.0 / 3.0)
+
+    @property
+    def force_exponent(self) -> float:
+        """alpha in p ~ (phi - phi_J)^alpha: 3/2 for Hertz, 1 for harmonic."""
+        return 1.5 if self.law == "hertz" else 1.0
+
+
+class BudgetExceeded(RuntimeError):
+    """The protocol ran out of force evaluations."""
+
+
+@dataclass
+class Outcome:
+    """What a protocol found. phi_j is NaN unless status is 'ok'."""
+
+    phi_j: float
+    phi_j_err: float
+    state: State
+    final: MinimiseResult | None
+    status: str = "ok"
+    reason: str = ""
+    trace: list[tuple[float, float]] = field(default_factory=list)
+
+
+class Driver:
+    """Runs minimisations for one protocol and keeps the books (budget, progress)."""
+
+    def __init__(self, settings: ProtocolSettings, label: str = "", progress=sys.stderr):
+        self.settings = settings
+        self.scene = Scene.from_config(
+            {"law": settings.law, "skin": settings.skin, "fire": dict(settings.fire)}
+        )
+        self.force_evaluations = 0
+        self.minimisations = 0
+        self.unconverged = 0
+        self.label = label
+        self._progress = progress
+        self._last_report = -math.inf
+
+    def _scene_for(self, force_hint: float | None) -> Scene:
+        # Hertz contacts soften as the overlap h -> 0 (stiffness k = 1.5 sqrt(h) eps/d^2),
+        # so a fixed dt that is stable at h ~ 0.1 is ~30x too small near p ~ 1e-6,
+        # where FIRE then needs 1e5 steps. Scale dt_start (and dt_max = 10 dt_start)
+        # with 1/sqrt(k) from the expected mean contact force f ~ h^(3/2).
+        s = self.settings
+        if not s.adaptive_dt or "dt_start" in s.fire or force_hint is None or force_hint <= 0:
+            return self.scene
+        stiffness = 1.5 * force_hint ** (1.0 / 3.0) if s.law == "hertz" else 1.0
+        dt_start = min(max(s.dt_factor / math.sqrt(stiffness), 0.02), 2.0)
+        return replace(self.scene, fire=replace(self.scene.fire, dt_start=dt_start))
+
+    def minimise(self, state: State, force_hint: float | None = None) -> MinimiseResult:
+        """Minimise ``state`` in place; raise BudgetExceeded past the budget.
+
+        ``force_hint``: the expected mean contact force (eps/d_l), which sets the FIRE
+        time step when ``adaptive_dt``; None keeps the scene's dt.
+        """
+        s = self.settings
+        left = s.max_force_evaluations - self.force_evaluations
+        if left <= 0:
+            raise BudgetExceeded(f"budget of {s.max_force_evaluations} force evaluations spent")
+        result = minimise(
+            state, self._scene_for(force_hint), max_steps=min(s.max_steps, left),
+            force_tol=s.force_tol, energy_tol=s.energy_tol,
+        )
+        self.force_evaluations += result.force_evaluations
+        self.minimisations += 1
+        if not result.converged:
+            self.unconverged += 1
+            if self.force_evaluations >= s.max_force_evaluations:
+                raise BudgetExceeded(
+                    f"budget of {s.max_force_evaluations} force evaluations spent"
+                )
+        return result
+
+    def jammed(self, result: MinimiseResult) -> bool:
+        """Jammed: the minimum keeps an energy above energy_tol per particle."""
+        return result.energy_per_particle >= self.settings.energy_tol
+
+    def report(self, phase: str, state: State, result: MinimiseResult, force: bool = False):
+        """Progress line on stderr, at most one every 2 s unless ``force``."""
+        now = time.monotonic()
+        if self._progress is None or (not force and now - self._last_report < 2.0):
+            return
+        self._last_report = now
+        print(
+            f"[jam{self.label}] {phase:<11} phi={state.phi:.7f} p={result.pressure:.3e} "
+            f"E/N={result.energy_per_particle:.2e} steps={result.steps} "
+            f"evals={self.force_evaluations}",
+            file=self._progress, flush=True,
+        )
+
+
+def _trial(
+    driver: Driver, state: State, phi: float, force_hint: float | None = None
+) -> tuple[State, MinimiseResult]:
+    trial = state.copy()
+    set_phi(trial, phi)
+    return trial, driver.minimise(trial, force_hint)
+
+
+def bisect(driver: Driver, state: State, start: MinimiseResult, *, first_jam_only=False):
+    """O'Hern bisection on phi, restarting from the last unjammed state.
+
+    Returns (phi_low, phi_high, jammed_state, jammed_result): the last unjammed and
+    the last jammed fraction (phi_high - phi_low < bisect_tol unless
+    ``first_jam_only``, which stops at the first jammed trial).
+    """
+    s = driver.settings
+    if driver.jammed(start):
+        raise ValueError("the start is already jammed: lower phi_start")
+    unjammed, phi_low = state, state.phi
+    dphi = s.dphi_start
+    jammed_state, jammed_result, phi_high = None, None, math.nan
+    while True:
+        trial, result = _trial(driver, unjammed, phi_low + dphi)
+        if driver.jammed(result):
+            jammed_state, jammed_result, phi_high = trial, result, phi_low + dphi
+            driver.report("bisect", trial, result)
+            if first_jam_only:
+                return phi_low, phi_high, jammed_state, jammed_result
+        else:
+            unjammed, phi_low = trial, phi_low + dphi
+            driver.report("compress", trial, result)
+        if jammed_state is not None:
+            # Bracket [phi_low, phi_high]: the next trial is its midpoint.
+            if phi_high - phi_low <= s.bisect_tol:
+                return phi_low, phi_high, jammed_state, jammed_result
+            dphi = 0.5 * (phi_high - phi_low)
+
+
+def _fit(points: np.ndarray, exponent: float) -> tuple[float, float, float]:
+    """Least-squares fit p^(1/alpha) = a (phi - phi_J) -> (phi_J, its std. error, a)."""
+    phi = points[:, 0]
+    y = points[:, 1] ** (1.0 / exponent)
+    if phi.size < 2:
+        return math.nan, math.nan, math.nan
+    design = np.column_stack([phi, np.ones_like(phi)])
+    coef, *_ = np.linalg.lstsq(design, y, rcond=None)
+    slope, intercept = coef
+    phi_j = -intercept / slope
+    if phi.size == 2:
+        return float(phi_j), 0.0, float(slope)
+    residual = y - design @ coef
+    sigma2 = float(residual @ residual) / (phi.size - 2)
+    cov = sigma2 * np.linalg.inv(design.T @ design)
+    # phi_J = -b/a: propagate the covariance of (a, b).
+    grad = np.array([intercept / slope**2, -1.0 / slope])
+    err = math.sqrt(max(float(grad @ cov @ grad), 0.0))
+    return float(phi_j), err, float(slope)
+
+
+def decompress_and_fit(driver: Driver, state: State, result: MinimiseResult) -> Outcome:
+    """Decompress a jammed ``state`` to the pressure floor and extrapolate p -> 0.
+
+    Each step aims at the next pressure of a geometric ladder (``steps_per_decade``
+    per decade) using the local slope of p^(1/alpha) against phi. A step that
+    unjams the packing is retried at half the distance from the last jammed state
+    (at most 6 times); a step never exceeds ``max_dphi``. The fit uses the points
+    with p <= floor * 10^fit_decades of the one branch followed.
+    """
+    s = driver.settings
+    alpha = s.force_exponent
+    ratio = 10.0 ** (-1.0 / s.steps_per_decade)
+    points = [(state.phi, result.pressure)]
+    current, current_result = state, result
+    floor = s.law_pressure_floor
+    while current_result.pressure > floor:
+        target = max(current_result.pressure * ratio, floor * 0.999)
+        y_now, y_target = current_result.pressure ** (1 / alpha), target ** (1 / alpha)
+        if len(points) >= 2:
+            (phi0, p0), (phi1, p1) = points[-2], points[-1]
+            slope = (p1 ** (1 / alpha) - p0 ** (1 / alpha)) / (phi1 - phi0)
+        else:
+            slope = math.nan
+        if not (math.isfinite(slope) and slope > 0):
+            slope = y_now / 0.01  # first step: assume phi_J about 0.01 below
+        dphi = min((y_now - y_target) / slope, s.max_dphi)
+        hint = current_result.mean_contact_force * target / current_result.pressure
+        for _attempt in range(7):
+            trial, trial_result = _trial(driver, current, current.phi - dphi, hint)
+            if driver.jammed(trial_result) and trial_result.converged:
+                break
+            dphi *= 0.5
+        else:
+            break  # the branch ends above the floor; fit what we have
+        current, current_result = trial, trial_result
+        points.append((current.phi, current_result.pressure))
+        driver.report("decompress", current, current_result)
+    data = np.array(points)
+    low = data[data[:, 1] <= floor * 10.0**s.fit_decades * 1.0001]
+    if low.shape[0] < 3:
+        low = data[-3:]
+    phi_j, err, _ = _fit(low, alpha)
+    return Outcome(phi_j, err, current, current_result, trace=[tuple(p) for p in points])
+
+
+def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
+                 progress=sys.stderr) -> tuple[Outcome, Driver]:
+    """Run ``settings.protocol`` on the random start ``state`` (modified in place).
+
+    Returns the Outcome and the Driver (which counts force evaluations). Never raises
+    for a packing that does not converge: the Outcome then has status
+    "not converged", NaN phi_J and the reason.
+    """
+    driver = Driver(settings, label, progress)
+    try:
+        set_phi(state, settings.phi_start)
+        start = driver.minimise(state)
+        driver.report("start", state, start, force=True)
+        if settings.protocol == "bisect":
+            if driver.jammed(start):
+                return _jammed_from_start(driver, state, start), driver
+            low, high, jammed_state, jammed = bisect(driver, state, start)
+            outcome = Outcome(0.5 * (low + high), 0.5 * (high - low), jammed_state, jammed)
+        elif settings.protocol == "extrapolate":
+            if driver.jammed(start):
+                prepared, prepared_result = state, start
+            elif settings.preparation == "compress":
+                _, _, prepared, prepared_result = bisect(driver, state, start, first_jam_only=True)
+            else:
+                prepared = state
+                set_phi(prepared, max(settings.quench_phi, state.phi))
+                prepared_result = driver.minimise(prepared)
+                if not driver.jammed(prepared_result):
+                    raise _NotJammed(f"quench to phi={settings.quench_phi} did not jam")
+            driver.report("prepared", prepared, prepared_result, force=True)
+            outcome = decompress_and_fit(driver, prepared, prepared_result)
+        else:
+            outcome = uniaxial_to_z(driver, state, start)
+    except BudgetExceeded as exc:
+        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc)), driver
+    except _NotJammed as exc:
+        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc)), driver
+    if not math.isfinite(outcome.phi_j):
+        outcome.status, outcome.reason = "not converged", "fit failed (too few points)"
+        outcome.phi_j = math.nan
+    if driver.unconverged:
+        outcome.reason = (outcome.reason + "; " if outcome.reason else "") + (
+            f"{driver.unconverged} of {driver.minimisations} minimisations hit max_steps"
+        )
+    return outcome, driver
+
+
+class _NotJammed(RuntimeError):
+    pass
+
+
+def _jammed_from_start(driver: Driver, state: State, start: MinimiseResult) -> Outcome:
+    # Already jammed at phi_start: decompress to unjam first, then bisect upward.
+    s = driver.settings
+    trial, result = state, start
+    while driver.jammed(result):
+        trial, result = _trial(driver, trial, trial.phi - s.dphi_start * 5)
+    low, high, jammed_state, jammed = bisect(driver, trial, result)
+    return Outcome(0.5 * (low + high), 0.5 * (high - low), jammed_state, jammed)
+
+
+def z_all_particles(state: State) -> float:
+    """Mean contacts per particle over all particles (rattlers included), 2 N_c / N."""
+    i, _ = contacts(state.positions, state.diameters, state.box)
+    return 2.0 * i.size / state.n
+
+
+def uniaxial_to_z(driver: Driver, state: State, start: MinimiseResult) -> Outcome:
+    """The paper's rule: compress L_z in strain steps until Z (all particles) >= z_target."""
+    s = driver.settings
+    z_prev, phi_prev = z_all_particles(state), state.phi
+    result = start
+    while True:
+        box = state.box.copy()
+        # Coarse steps while unjammed (Z ~ 0 there), quasi-static ones once jammed.
+        box[2] *= 1.0 - s.strain_step * (1.0 if driver.jammed(result) else 10.0)
+        state.set_box(box)
+        result = driver.minimise(state)
+        z_now = z_all_particles(state)
+        driver.report("uniaxial", state, result)
+        if z_now >= s.z_target:
+            frac = (s.z_target - z_prev) / (z_now - z_prev) if z_now > z_prev else 1.0
+            phi = phi_prev + frac * (state.phi - phi_prev)
+            return Outcome(phi, 0.5 * (state.phi - phi_prev), state, result)
+        z_prev, phi_prev = z_now, state.phi

@@ -1,0 +1,183 @@
+"""Jamming protocols on small packings: physics, hard cases, reproducibility, CLI."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from loosejam.analysis import fcc
+from loosejam.dem import State
+from loosejam.jamming import (
+    ProtocolSettings,
+    composition,
+    jam_dataset,
+    jam_packing,
+    run_protocol,
+)
+
+FAST = {"max_force_evaluations": 3_000_000}
+PHI_FCC = np.pi / np.sqrt(18.0)
+
+
+def _jam(rr, xs, seed, n, **settings):
+    return jam_packing(rr, xs, seed, n, ProtocolSettings(**{**FAST, **settings}), progress=None)
+
+
+def test_rounding_of_small_sphere_number_is_half_up():
+    assert composition(5000, 0.9, 1e-4).n_small == 1
+    assert composition(5000, 0.9, 1e-5).n_small == 0
+    assert composition(5000, 0.9, 0.1).n_small == 500
+    assert composition(5000, 1.0, 0.3).is_mono and composition(100, 0.5, 1.0).is_mono
+    assert not composition(5000, 0.9, 1e-4).is_mono
+
+
+@pytest.mark.parametrize(
+    ("args", "match"),
+    [((1, 0.9, 0.1), "n_particles"), ((100, 0.0, 0.1), "size_ratio"),
+     ((100, 1.2, 0.1), "size_ratio"), ((100, 0.9, -0.1), "x_small"),
+     ((100, 0.9, 1.1), "x_small")],
+)
+def test_bad_composition_raises_naming_the_value(args, match):
+    with pytest.raises(ValueError, match=match):
+        composition(*args)
+
+
+def test_unknown_protocol_raises_before_any_work():
+    with pytest.raises(ValueError, match="protocol='anneal'"):
+        ProtocolSettings(protocol="anneal")
+
+
+@pytest.fixture(scope="module")
+def mono_small():
+    return _jam(1.0, 0.0, 1, 64)
+
+
+def test_mono_equivalent_points_give_identical_packings(mono_small):
+    # X_s = 0, X_s = 1 and R_r = 1 are all the mono system: bit-identical phi_J.
+    for rr, xs in [(0.8, 0.0), (0.8, 1.0), (1.0, 0.4)]:
+        other = _jam(rr, xs, 1, 64)
+        assert other.outcome.phi_j == mono_small.outcome.phi_j
+
+
+def test_same_seed_same_result_bit_for_bit(mono_small):
+    again = _jam(1.0, 0.0, 1, 64)
+    assert again.outcome.phi_j == mono_small.outcome.phi_j
+    assert again.force_evaluations == mono_small.force_evaluations
+    np.testing.assert_array_equal(again.outcome.state.positions,
+                                  mono_small.outcome.state.positions)
+
+
+def test_final_state_is_isostatic_and_disordered(mono_small):
+    obs = mono_small.observables
+    assert mono_small.outcome.status == "ok"
+    assert 0.58 < mono_small.outcome.phi_j < 0.68
+    # Backbone of a jammed periodic packing: at least 3(N'-1)+1 contacts.
+    assert obs.isostatic_excess >= 0
+    assert obs.z_backbone >= 6 - 4 / obs.n_backbone - 1e-12
+    assert abs(obs.z_backbone - 6) < 0.35  # N' ~ 60: 6 - 4/N' plus O(sqrt(p^(2/3)))
+    assert mono_small.outcome.final.pressure <= 1.1e-6
+
+
+def test_one_small_sphere_runs_as_a_binary_packing():
+    result = _jam(0.9, 0.01, 2, 64)  # floor(0.64 + 0.5) = 1 small sphere
+    assert result.comp.n_small == 1 and result.outcome.status == "ok"
+    diameters = result.outcome.state.diameters
+    assert np.count_nonzero(diameters < diameters.max()) == 1
+
+
+def test_very_small_spheres_rattle():
+    result = _jam(0.3, 0.5, 3, 128)
+    assert result.outcome.status == "ok"
+    assert result.observables.n_rattlers_small > 10
+    assert result.observables.n_rattlers_large < result.observables.n_rattlers_small
+
+
+def test_sixteen_spheres_jam():
+    result = _jam(1.0, 0.0, 4, 16)
+    assert result.outcome.status == "ok" and 0.5 < result.outcome.phi_j < 0.75
+
+
+@pytest.mark.parametrize("protocol", ["extrapolate", "bisect"])
+def test_packing_jammed_from_the_start(protocol):
+    result = _jam(1.0, 0.0, 5, 64, protocol=protocol, phi_start=0.72, bisect_tol=1e-3)
+    assert result.outcome.status == "ok" and result.outcome.phi_j < 0.70
+
+
+def test_fcc_lattice_jams_at_close_packing_with_twelve_contacts():
+    positions, box = fcc(3, nn_distance=1.0)
+    state = State(positions, np.ones(len(positions)), box)
+    settings = ProtocolSettings(phi_start=0.7445, quench_phi=0.7445, **FAST)
+    outcome, _ = run_protocol(settings, state, progress=None)
+    assert abs(outcome.phi_j - PHI_FCC) < 1e-5
+    from loosejam.jamming.protocols import z_all_particles
+    assert abs(z_all_particles(outcome.state) - 12.0) < 1e-12
+
+
+def test_budget_exhaustion_is_a_status_not_an_exception():
+    result = _jam(1.0, 0.0, 6, 64, max_force_evaluations=2000)
+    assert result.outcome.status == "not converged"
+    assert np.isnan(result.outcome.phi_j) and "budget" in result.outcome.reason
+    ds = jam_dataset(result)
+    assert ds.status.item() == 1 and np.isnan(ds.phi_j.item())
+
+
+def test_paper_rule_lies_above_the_jamming_point():
+    # A 50:50 mixture with R_r = 1/1.4: small mono packings can crystallise.
+    paper = _jam(1 / 1.4, 0.5, 7, 64, protocol="paper")
+    extrapolated = _jam(1 / 1.4, 0.5, 7, 64)
+    assert extrapolated.observables.crystal_fraction < 0.1
+    assert paper.outcome.status == "ok"
+    assert paper.observables.z_all >= 6.0 - 1e-12
+    assert paper.outcome.phi_j > extrapolated.outcome.phi_j
+
+
+def test_bisection_brackets_its_answer_to_the_tolerance():
+    result = _jam(1.0, 0.0, 8, 64, protocol="bisect", bisect_tol=1e-4)
+    assert result.outcome.status == "ok"
+    assert 0 < result.outcome.phi_j_err <= 0.5e-4 + 1e-15
+
+
+def test_harmonic_and_hertz_jam_at_the_same_mean_phi():
+    seeds = range(10, 18)
+    hertz = np.array([_jam(1.0, 0.0, s, 64).outcome.phi_j for s in seeds])
+    harmonic = np.array([_jam(1.0, 0.0, s, 64, law="harmonic").outcome.phi_j for s in seeds])
+    # phi_J does not depend on the exponent (O'Hern 2003). The per-seed scatter at
+    # N = 64 is ~4e-3, so the means may differ by sampling: allow 3 standard errors,
+    # which still catches a wrong floor or fit exponent (those shift phi_J by ~1e-2).
+    sem = np.hypot(hertz.std(ddof=1), harmonic.std(ddof=1)) / np.sqrt(len(seeds))
+    assert abs(hertz.mean() - harmonic.mean()) < 3 * sem
+    assert np.all((hertz > 0.6) & (hertz < 0.67) & (harmonic > 0.6) & (harmonic < 0.67))
+
+
+def _cli(out, **flags):
+    args = {"size-ratio": "0.85", "x-small": "0.1", "seed": "3", "n": "32", **flags}
+    cmd = [sys.executable, "-m", "loosejam", "jam", "--out", str(out)]
+    for key, value in args.items():
+        cmd += [f"--{key}"] + ([] if value is None else [value])
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+
+
+def test_cli_writes_dataset_with_units_and_positions_on_request(tmp_path):
+    out = tmp_path / "p.nc"
+    done = _cli(out, **{"save-positions": None})
+    assert done.returncode == 0, done.stderr
+    assert "[jam" in done.stderr
+    with xr.open_dataset(out) as ds:
+        for name in ("phi_j", "phi_j_err", "pressure", "energy", "z_all", "z_backbone",
+                     "n_rattlers", "max_overlap", "q6", "crystal_fraction",
+                     "force_evaluations", "cpu_seconds", "status"):
+            assert name in ds and "long_name" in ds[name].attrs and "units" in ds[name].attrs
+        assert ds.positions.shape == (32, 3) and ds.status.item() == 0
+
+
+@pytest.mark.parametrize(
+    ("flag", "value"),
+    [("n", "1"), ("size-ratio", "1.5"), ("x-small", "-0.2"), ("protocol", "anneal")],
+)
+def test_cli_rejects_bad_input_before_any_work(tmp_path, flag, value):
+    out = tmp_path / "bad.nc"
+    done = _cli(out, **{flag: value})
+    assert done.returncode == 2 and value in done.stderr
+    assert not out.exists()
