@@ -17,7 +17,7 @@ simulation:
   protocol_settings:     # precision knobs; see the README's "Jamming protocols"
     preparation: quench
     quench_phi: 0.68
-    force_tol: 1.0e-9
+    force_tol: 1.0e-7
     pressure_floor: 3.0e-7
     fit_decades: 1.0
     steps_per_decade: 3

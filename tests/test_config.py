@@ -1,14 +1,13 @@
 """config.yaml validation: defaults fill, bad values stop with the key and the range."""
 
-import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
 from loosejam.config import ConfigError, load_config, validate_config
+
+from .workflow_copy import snakemake, workflow_copy
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -48,24 +47,13 @@ def test_invalid_value_raises_naming_key_and_range(config, key, allowed):
     assert allowed in str(info.value)
 
 
-def _workflow_copy(tmp_path: Path) -> Path:
-    for name in ("Snakefile", "config.yaml"):
-        shutil.copy(ROOT / name, tmp_path / name)
-    for folder in ("scripts", "envs"):
-        shutil.copytree(ROOT / folder, tmp_path / folder)
-    return tmp_path
-
-
-def _snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "1", *args],
-        cwd=workdir, capture_output=True, text=True, timeout=300,
-    )
+def _snakemake(workdir: Path, *args: str):
+    return snakemake(workdir, "--cores", "1", *args, timeout=300)
 
 
 @pytest.mark.parametrize(("config", "key", "allowed"), BAD_CONFIGS[:7])
 def test_workflow_stops_before_any_job_on_invalid_config(tmp_path, config, key, allowed):
-    workdir = _workflow_copy(tmp_path)
+    workdir = workflow_copy(tmp_path)
     (workdir / "bad.yaml").write_text(yaml.safe_dump(config))
     result = _snakemake(workdir, "results/theory.nc", "--configfile", "bad.yaml")
     assert result.returncode != 0
@@ -76,7 +64,7 @@ def test_workflow_stops_before_any_job_on_invalid_config(tmp_path, config, key, 
 def test_theory_rule_writes_dataset_on_fresh_checkout(tmp_path):
     import xarray as xr
 
-    workdir = _workflow_copy(tmp_path)
+    workdir = workflow_copy(tmp_path)
     (workdir / "small.yaml").write_text(
         yaml.safe_dump({"theory": {"fine_grid": {"n_size_ratio": 11, "n_x_small": 13}}})
     )

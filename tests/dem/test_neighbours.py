@@ -119,3 +119,29 @@ def test_contacts_reject_box_below_two_diameters():
 def test_bad_input_raises_value_error_naming_argument(args, name):
     with pytest.raises(ValueError, match=name):
         contacts(*args)
+
+
+def test_flat_rows_match_csr_list(rng):
+    from loosejam.dem.neighbours import build_list as _build
+
+    x, d = _system(9.0, 500, "binary", rng)
+    cache = _build(x, d, np.full(3, 9.0), 0.3)
+    n, m = 500, int(cache.start[500])
+    rows = np.repeat(np.arange(n), np.diff(cache.start))
+    np.testing.assert_array_equal(cache.rows[0, :m], rows)
+    np.testing.assert_array_equal(cache.rows[1, :m], np.maximum.accumulate(cache.idx[:m]))
+
+
+def test_rebuild_rule_uses_the_two_largest_displacements():
+    from loosejam.dem.neighbours import largest_displacements, needs_rebuild
+
+    xref = np.zeros((4, 3))
+    x = xref.copy()
+    x[1, 0] = 0.12
+    x[3, 1] = -0.05
+    x[2, 2] = 0.07
+    a1, a2 = largest_displacements(x, xref)
+    assert (a1, a2) == pytest.approx((0.12**2, 0.07**2))
+    # 0.12 + 0.07 < 0.2 although 2 * 0.12 > 0.2; growth adds to the left side
+    assert not needs_rebuild(a1, a2, 0.0, 0.2)
+    assert needs_rebuild(a1, a2, 0.011, 0.2)

@@ -8,12 +8,13 @@ Each figure is the median over ``--repeats`` (3) runs of the CPU time of this th
 (``time.thread_time``; the kernels are serial), divided by N x steps; compilation is
 excluded (a short warm-up run first).
 
-Lines: the system, ``rebuilds_per_1000_steps``; with ``--compare`` the hand-written
-kernel's figure and the ratio scene / hand-written; with ``--scaling`` one line per N
-(1000 ... 100000) with its figure and rebuilds per 1000 steps; then
+Lines: the system; the scene kernel's and the hand-written kernel's figures (timed
+interleaved) and the ratio scene / hand-written; with ``--scaling`` one line per N
+(1000 ... 100000) with its figure and rebuilds per 1000 steps, then
+``scaling_max_over_min``; ``rebuilds_per_1000_steps``;
 ``dynamics_ns_per_particle_step`` (velocity Verlet, no effect),
-``damped_dynamics_ns_per_particle_step`` (with viscous damping) and, last,
-``ns_per_particle_step`` (FIRE).
+``damped_dynamics_ns_per_particle_step`` (with viscous damping) on the line before
+the last and, last, ``ns_per_particle_step`` (FIRE).
 """
 
 from __future__ import annotations
@@ -73,7 +74,7 @@ def _run_handwritten(state: State, scene: Scene, steps: int) -> int:
     cache, rebuild_first = prepare_cache(state, scene.skin)
     v = np.zeros((state.n, 3))
     f = np.zeros((state.n, 3))
-    cache.idx, n_rebuilds, _ = fire_hertz_handwritten(
+    cache.idx, cache.rows, n_rebuilds, _ = fire_hertz_handwritten(
         cache.x,
         cache.d,
         v,
@@ -83,6 +84,7 @@ def _run_handwritten(state: State, scene: Scene, steps: int) -> int:
         cache.perm,
         cache.start,
         cache.idx,
+        cache.rows,
         cache.box,
         cache.skin,
         scene.fire.constants(),
@@ -130,7 +132,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     p.add_argument("--steps", type=int, default=2000)
     p.add_argument("--skin", type=float, default=0.2)
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--compare", action="store_true", help="scene vs hand-written kernel")
+    p.add_argument(
+        "--compare", action="store_true", help="(always on) scene vs hand-written kernel"
+    )
     p.add_argument("--scaling", action="store_true", help="N = 1e3 ... 1e5")
     p.add_argument("--scaling-steps", type=int, default=None, help="default: --steps")
     args = p.parse_args(argv)
@@ -151,21 +155,23 @@ def main(argv: Sequence[str] | None = None) -> None:
     print("clock=thread_time,serial,median_of_repeats")
     print(f"repeats={args.repeats}")
 
-    if args.compare:
-        ns_scene, ns_hand = time_compare(start, scene, args.steps, args.repeats)
-        print(f"scene_fire_ns_per_particle_step={ns_scene:.2f}")
-        print(f"handwritten_fire_ns_per_particle_step={ns_hand:.2f}")
-        print(f"scene_over_handwritten={ns_scene / ns_hand:.4f}")
+    ns_scene, ns_hand = time_compare(start, scene, args.steps, args.repeats)
+    print(f"scene_fire_ns_per_particle_step={ns_scene:.2f}")
+    print(f"handwritten_fire_ns_per_particle_step={ns_hand:.2f}")
+    print(f"scene_over_handwritten={ns_scene / ns_hand:.4f}")
 
     if args.scaling:
         scaling_steps = args.scaling_steps or args.steps
+        figures = []
         for n in (1000, 3000, 10_000, 30_000, 100_000):
             s = standard_state(n, args.phi)
             ns, reb = time_fire(s, scene, scaling_steps, args.repeats)
+            figures.append(ns)
             print(
                 f"scaling_n={n} ns_per_particle_step={ns:.2f} "
                 f"rebuilds_per_1000_steps={1000 * reb / scaling_steps:.1f}"
             )
+        print(f"scaling_max_over_min={max(figures) / min(figures):.3f}")
 
     ns_fire, rebuilds = time_fire(start, scene, args.steps, args.repeats)
     print(f"rebuilds={rebuilds}")

@@ -16,9 +16,15 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from loosejam.dem.fire import _max_disp2, _max_growth, prepare_cache
-from loosejam.dem.forces import PAIR_BLOCK, evaluate_sorted, force_pass
-from loosejam.dem.neighbours import rebuild
+from loosejam.dem.fire import _max_growth, prepare_cache
+from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, evaluate_sorted, force_pass
+from loosejam.dem.neighbours import (
+    largest_displacements,
+    needs_rebuild,
+    pair_rows,
+    rebuild,
+    top_two,
+)
 from loosejam.dem.scene import Scene
 from loosejam.dem.state import State
 
@@ -36,6 +42,7 @@ def dynamics_kernel(
     perm,
     start,
     idx,
+    rows,
     box,
     skin,
     law,
@@ -46,21 +53,24 @@ def dynamics_kernel(
 ):
     """Run n_steps of velocity Verlet on cell-sorted arrays (v permuted with x).
 
-    Returns (idx, rebuilds, potential energy, kinetic energy).
+    Returns (idx, rows, rebuilds, potential energy, kinetic energy).
     """
     n = x.shape[0]
     n_rebuilds = 0
     growth = _max_growth(d, dref)
-    if rebuild_first or 2.0 * np.sqrt(_max_disp2(x, xref)) + growth >= skin:
+    a1, a2 = largest_displacements(x, xref)
+    if rebuild_first or needs_rebuild(a1, a2, growth, skin):
         idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+        rows = pair_rows(start, idx, rows)
         n_rebuilds += 1
         growth = 0.0
     f[:, :] = 0.0
-    buf = np.empty((5, PAIR_BLOCK))
-    energy = force_pass(x, d, v, f, start, idx, box, law, effects, buf)[0]
+    buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
+    energy = force_pass(x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE)[0]
     for step in range(n_steps):
         kick = 0.5 * dt if step == 0 else dt
-        u2max = 0.0
+        a1 = 0.0
+        a2 = 0.0
         for i in range(n):
             vx = v[i, 0] + kick * f[i, 0]
             vy = v[i, 1] + kick * f[i, 1]
@@ -76,12 +86,15 @@ def dynamics_kernel(
             ux = px - xref[i, 0]
             uy = py - xref[i, 1]
             uz = pz - xref[i, 2]
-            u2max = max(u2max, ux * ux + uy * uy + uz * uz)
-        if 2.0 * np.sqrt(u2max) + growth >= skin:
+            a1, a2 = top_two(ux * ux + uy * uy + uz * uz, a1, a2)
+        if needs_rebuild(a1, a2, growth, skin):
             idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+            rows = pair_rows(start, idx, rows)
             n_rebuilds += 1
             growth = 0.0
-        energy = force_pass(x, d, v, f, start, idx, box, law, effects, buf)[0]
+        energy = force_pass(
+            x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE
+        )[0]
     ekin = 0.0
     if n_steps > 0:
         for i in range(n):
@@ -92,7 +105,7 @@ def dynamics_kernel(
         for i in range(n):
             for a in range(3):
                 ekin += 0.5 * v[i, a] * v[i, a]
-    return idx, n_rebuilds, energy, ekin
+    return idx, rows, n_rebuilds, energy, ekin
 
 
 @dataclass(frozen=True)
@@ -127,7 +140,7 @@ def run_dynamics(state: State, scene: Scene, *, n_steps: int, dt: float) -> Dyna
     v = np.ascontiguousarray(state.velocities[cache.perm])
     f = np.zeros((state.n, 3))
     law = scene.law_record()
-    cache.idx, n_rebuilds, _, ekin = dynamics_kernel(
+    cache.idx, cache.rows, n_rebuilds, _, ekin = dynamics_kernel(
         cache.x,
         cache.d,
         v,
@@ -137,6 +150,7 @@ def run_dynamics(state: State, scene: Scene, *, n_steps: int, dt: float) -> Dyna
         cache.perm,
         cache.start,
         cache.idx,
+        cache.rows,
         cache.box,
         cache.skin,
         law,

@@ -17,9 +17,16 @@ max_displacement / v_bound), with v_bound an upper bound of the largest particle
 speed after kick and mixing, computed from reductions already at hand (no extra
 pass). This keeps heavy-overlap starts from blowing up.
 
-Fusion: one force pass (contact forces, effects and the FIRE sums F.v, F.F, v.v and
-max|F_i|, taken as each particle's force completes) and one update pass (half step
-back, kick, mixing, drift, displacement for the rebuild rule, zeroing F) per step.
+Fusion: one pass per step. The update (half step back, kick, mixing, drift,
+displacement for the rebuild rule, zeroing F) of a particle runs inside the force
+pass just before the particle's first pair (:func:`loosejam.dem.forces.force_pass`),
+and the FIRE sums F.v, F.F, v.v and max|F_i| are taken as each particle's force
+completes. The update must not invalidate the Verlet list used by the same pass, so
+it is fused only when the speed bound below proves that the step keeps the rebuild
+rule false (:func:`may_fuse`); otherwise (the last steps before a rebuild) a separate
+update pass runs first. Both paths do the same arithmetic in the same order, so the
+trajectory does not depend on which one ran. The exact rule is re-checked after a
+fused pass; were the bound ever wrong, the list is rebuilt and the forces recomputed.
 
 Convergence: max_i |F_i| < force_tol * <|F_ij|> (mean contact force magnitude) with
 ``relative_force_tol`` (default), else max_i |F_i| < force_tol; or energy per
@@ -33,8 +40,22 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from loosejam.dem.forces import PAIR_BLOCK, evaluate_sorted, force_pass
-from loosejam.dem.neighbours import NeighbourCache, rebuild
+from loosejam.dem.forces import (
+    BUF_PAD,
+    NO_UPDATE,
+    PAIR_BLOCK,
+    Update,
+    evaluate_sorted,
+    force_pass,
+    update_range,
+)
+from loosejam.dem.neighbours import (
+    NeighbourCache,
+    largest_displacements,
+    needs_rebuild,
+    pair_rows,
+    rebuild,
+)
 from loosejam.dem.scene import Scene
 from loosejam.dem.state import State, check_box_fits
 
@@ -52,14 +73,12 @@ def _max_growth(d, dref):
 
 
 @njit(cache=True)
-def _max_disp2(x, xref):
-    u2 = 0.0
-    for i in range(x.shape[0]):
-        dx = x[i, 0] - xref[i, 0]
-        dy = x[i, 1] - xref[i, 1]
-        dz = x[i, 2] - xref[i, 2]
-        u2 = max(u2, dx * dx + dy * dy + dz * dz)
-    return u2
+def may_fuse(a1, a2, bound, growth, skin):
+    """Whether a step that moves no particle further than ``bound`` surely keeps the
+    list valid (then the update can run inside the force pass); a1 >= a2 are the
+    squared two largest displacements before the step. The 1e-9 margin absorbs
+    round-off in the speed bound; the exact rule is checked after the pass anyway."""
+    return np.sqrt(a1) + np.sqrt(a2) + 2.0 * bound * (1.0 + 1e-9) + growth < skin
 
 
 @njit(cache=True)
@@ -73,6 +92,7 @@ def fire_kernel(
     perm,
     start,
     idx,
+    rows,
     box,
     skin,
     law,
@@ -86,21 +106,24 @@ def fire_kernel(
 ):
     """Run FIRE 2.0 on cell-sorted arrays; see the module docstring.
 
-    Returns (idx, steps, force evaluations, rebuilds, reason code, energy,
-    sum |F_ij|, contacts, max |F_i|^2); idx may be reallocated by a rebuild.
+    Returns (idx, rows, steps, force evaluations, rebuilds, reason code, energy,
+    sum |F_ij|, contacts, max |F_i|^2); idx and rows may be reallocated by a rebuild.
     """
     n = x.shape[0]
     n_rebuilds = 0
     growth = _max_growth(d, dref)
-    if rebuild_first or 2.0 * np.sqrt(_max_disp2(x, xref)) + growth >= skin:
+    a1, a2 = largest_displacements(x, xref)
+    if rebuild_first or needs_rebuild(a1, a2, growth, skin):
         idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+        rows = pair_rows(start, idx, rows)
         n_rebuilds += 1
         growth = 0.0
+        a1 = a2 = 0.0
     v[:, :] = 0.0
     f[:, :] = 0.0
-    buf = np.empty((5, PAIR_BLOCK))
-    energy, fsum, ncont, pfv, ff, vv, fmax2 = force_pass(
-        x, d, v, f, start, idx, box, law, effects, buf
+    buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
+    energy, fsum, ncont, pfv, ff, vv, fmax2, _, _, _ = force_pass(
+        x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE
     )
     n_eval = 1
     dt = fc.dt_start
@@ -160,46 +183,40 @@ def fire_kernel(
             vpost = dte * fnorm
         else:
             vpost = np.sqrt(max(vv + 2.0 * dte * pfv + dte * dte * ff, 0.0))
-        mix_a = 1.0 - alpha
-        mix_b = alpha * vpost * inv_fnorm
         back = 0.5 * dt_prev if reset else 0.0
-        keep = 0.0 if reset else 1.0
-        u2max = 0.0
-        v2max = 0.0
-        for i in range(n):
-            fx, fy, fz = f[i, 0], f[i, 1], f[i, 2]
-            vx, vy, vz = v[i, 0], v[i, 1], v[i, 2]
-            px = x[i, 0] - back * vx
-            py = x[i, 1] - back * vy
-            pz = x[i, 2] - back * vz
-            vx = mix_a * (keep * vx + dte * fx) + mix_b * fx
-            vy = mix_a * (keep * vy + dte * fy) + mix_b * fy
-            vz = mix_a * (keep * vz + dte * fz) + mix_b * fz
-            px += dte * vx
-            py += dte * vy
-            pz += dte * vz
-            x[i, 0], x[i, 1], x[i, 2] = px, py, pz
-            v[i, 0], v[i, 1], v[i, 2] = vx, vy, vz
-            f[i, 0] = 0.0
-            f[i, 1] = 0.0
-            f[i, 2] = 0.0
-            ux = px - xref[i, 0]
-            uy = py - xref[i, 1]
-            uz = pz - xref[i, 2]
-            u2max = max(u2max, ux * ux + uy * uy + uz * uz)
-            v2max = max(v2max, vx * vx + vy * vy + vz * vz)
+        upd = Update(True, back, 0.0 if reset else 1.0, 1.0 - alpha, alpha * vpost * inv_fnorm, dte)
         dt_prev = dte
-        vmax = np.sqrt(v2max)
         step += 1
-        if 2.0 * np.sqrt(u2max) + growth >= skin:
-            idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-            n_rebuilds += 1
-            growth = 0.0
-        energy, fsum, ncont, pfv, ff, vv, fmax2 = force_pass(
-            x, d, v, f, start, idx, box, law, effects, buf
-        )
+        if may_fuse(a1, a2, back * vmax + dte * vb, growth, skin):
+            # update fused into the force pass (same arithmetic, same order)
+            energy, fsum, ncont, pfv, ff, vv, fmax2, a1, a2, v2max = force_pass(
+                x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, upd
+            )
+            vmax = np.sqrt(v2max)
+            if needs_rebuild(a1, a2, growth, skin):  # only if the bound failed
+                idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+                rows = pair_rows(start, idx, rows)
+                n_rebuilds += 1
+                growth = 0.0
+                a1 = a2 = 0.0
+                f[:, :] = 0.0
+                energy, fsum, ncont, pfv, ff, vv, fmax2, _, _, _ = force_pass(
+                    x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE
+                )
+        else:
+            a1, a2, v2max = update_range(0, n, x, v, f, xref, upd, 0.0, 0.0, 0.0)
+            vmax = np.sqrt(v2max)
+            if needs_rebuild(a1, a2, growth, skin):
+                idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+                rows = pair_rows(start, idx, rows)
+                n_rebuilds += 1
+                growth = 0.0
+                a1 = a2 = 0.0
+            energy, fsum, ncont, pfv, ff, vv, fmax2, _, _, _ = force_pass(
+                x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE
+            )
         n_eval += 1
-    return idx, step, n_eval, n_rebuilds, reason, energy, fsum, ncont, fmax2
+    return idx, rows, step, n_eval, n_rebuilds, reason, energy, fsum, ncont, fmax2
 
 
 @dataclass(frozen=True)
@@ -285,6 +302,7 @@ def minimise(
         cache.perm,
         cache.start,
         cache.idx,
+        cache.rows,
         cache.box,
         cache.skin,
         law,
@@ -296,7 +314,7 @@ def minimise(
         float(energy_tol),
         rebuild_first,
     )
-    cache.idx, steps, n_eval, n_rebuilds, reason, _, fsum, ncont, fmax2 = out
+    cache.idx, cache.rows, steps, n_eval, n_rebuilds, reason, _, fsum, ncont, fmax2 = out
     cache.store(state.positions)
     state._neighbours = cache
     ev = evaluate_sorted(cache, law)

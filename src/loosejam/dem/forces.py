@@ -16,16 +16,28 @@ the symmetric element of the subgradient of V(|r|) at r = 0. No NaN is produced.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from loosejam.dem.effects import apply_pair_forces, apply_particle_forces, has_pair_forces
 from loosejam.dem.laws import make_law, pair_energy_force
-from loosejam.dem.neighbours import build_list
+from loosejam.dem.neighbours import build_list, top_two
 from loosejam.dem.state import as_box, as_diameters, as_positions, check_box_fits
 
-__all__ = ["PAIR_BLOCK", "Evaluation", "evaluate", "force_pass", "pair_block", "stress_pass"]
+__all__ = [
+    "BUF_PAD",
+    "NO_UPDATE",
+    "PAIR_BLOCK",
+    "Evaluation",
+    "Update",
+    "evaluate",
+    "force_pass",
+    "pair_block",
+    "stress_pass",
+    "update_range",
+]
 
 # Why a floor and not a branch: with r = 0 the separation is the zero vector, so
 # F = c (0, 0, 0) with c finite (r floored) is exactly zero. 1e-150 keeps
@@ -34,6 +46,9 @@ R_FLOOR = 1e-150
 
 # Pairs per block of the force pass: the block's buffers (5 x 8 kB) stay in L1.
 PAIR_BLOCK = 1024
+# Each buffer row is padded by BUF_PAD doubles so that rows are not a multiple of
+# 4 kB apart (4K aliasing of loads and stores between rows).
+BUF_PAD = 8
 
 
 @njit(cache=True, error_model="numpy")
@@ -67,25 +82,82 @@ def pair_block(law, nb, box, gx, gy, gz, gs, ge):
         ge[k] = e_ij
 
 
+class Update(NamedTuple):
+    """The per-particle update fused into :func:`force_pass` (FIRE semi-implicit Euler).
+
+    For each particle, before its first pair: x <- x - back v; v <- mix_a (keep v +
+    dte F) + mix_b F; x <- x + dte v; F <- 0 (F the force of the previous pass).
+    ``active`` False: no update (f must be zero on entry).
+    """
+
+    active: bool
+    back: float
+    keep: float
+    mix_a: float
+    mix_b: float
+    dte: float
+
+
+NO_UPDATE = Update(False, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
 @njit(cache=True, error_model="numpy")
-def force_pass(x, d, v, f, start, idx, box, law, effects, buf):
-    """Add contact (and effect) forces to f (zero on entry); return the FIRE sums.
+def update_range(lo, hi, x, v, f, xref, upd, a1, a2, v2max):
+    """Apply ``upd`` to particles lo..hi-1; return the updated (a1, a2, v2max).
+
+    a1 >= a2: the two largest squared displacements from xref, v2max the largest v^2.
+    """
+    back, keep, mix_a, mix_b, dte = upd.back, upd.keep, upd.mix_a, upd.mix_b, upd.dte
+    for i in range(lo, hi):
+        fx, fy, fz = f[i, 0], f[i, 1], f[i, 2]
+        vx, vy, vz = v[i, 0], v[i, 1], v[i, 2]
+        px = x[i, 0] - back * vx
+        py = x[i, 1] - back * vy
+        pz = x[i, 2] - back * vz
+        vx = mix_a * (keep * vx + dte * fx) + mix_b * fx
+        vy = mix_a * (keep * vy + dte * fy) + mix_b * fy
+        vz = mix_a * (keep * vz + dte * fz) + mix_b * fz
+        px += dte * vx
+        py += dte * vy
+        pz += dte * vz
+        x[i, 0], x[i, 1], x[i, 2] = px, py, pz
+        v[i, 0], v[i, 1], v[i, 2] = vx, vy, vz
+        f[i, 0] = 0.0
+        f[i, 1] = 0.0
+        f[i, 2] = 0.0
+        ux = px - xref[i, 0]
+        uy = py - xref[i, 1]
+        uz = pz - xref[i, 2]
+        a1, a2 = top_two(ux * ux + uy * uy + uz * uz, a1, a2)
+        v2max = max(v2max, vx * vx + vy * vy + vz * vz)
+    return a1, a2, v2max
+
+
+@njit(cache=True, error_model="numpy")
+def force_pass(x, d, v, f, xref, rows, idx, m, box, law, effects, buf, upd):
+    """Add contact (and effect) forces to f; return the energy and the FIRE sums.
 
     Returns (energy, sum of contact force magnitudes, number of contacts,
-    P = F.v, F.F, v.v, max |F_i|^2). v is only read by effects and the sums.
-    buf is a (5, PAIR_BLOCK) work array. The list is processed in blocks of pairs:
-    gather separations (scalar), evaluate the law (SIMD, :func:`pair_block`),
-    scatter forces (scalar); a particle is finished (effects, FIRE sums) as soon as
-    its row is complete, which with a half list ordered by i is after its row.
+    P = F.v, F.F, v.v, max |F_i|^2, a1, a2, v2max); the last three are those of
+    :func:`update_range` if ``upd.active`` (else 0). v is only read by effects, the
+    sums and the update. buf is a (5, PAIR_BLOCK + BUF_PAD) work array; (rows, idx, m) the flat
+    list (see :mod:`~loosejam.dem.neighbours`). The list is processed in blocks of
+    pairs: update the particles the block touches for the first time (j <= rows[1, k1
+    - 1]: a particle is updated before any of its pairs, so f[i] of the previous pass
+    is read there and then zeroed), gather separations (scalar), evaluate the law
+    (SIMD, :func:`pair_block`), scatter forces (scalar), then finish the particles
+    whose force is complete (rows only hold j > i: all i below the block's last row):
+    effects and FIRE sums.
     """
     n = x.shape[0]
-    m = start[n]
-    nbuf = buf.shape[1]
+    nbuf = buf.shape[1] - BUF_PAD
     gx = buf[0]
     gy = buf[1]
     gz = buf[2]
     gs = buf[3]
     ge = buf[4]
+    pi = rows[0]
+    pmax = rows[1]
     lx, ly, lz = box[0], box[1], box[2]
     ilx, ily, ilz = 1.0 / lx, 1.0 / ly, 1.0 / lz
     energy = 0.0
@@ -95,78 +167,78 @@ def force_pass(x, d, v, f, start, idx, box, law, effects, buf):
     ff = 0.0
     vv = 0.0
     fmax2 = 0.0
-    i_done = 0
-    k0 = 0
-    while i_done < n:
+    a1 = 0.0
+    a2 = 0.0
+    v2max = 0.0
+    done = 0
+    moved = 0
+    for k0 in range(0, m, nbuf):
         k1 = min(k0 + nbuf, m)
-        ii = i_done
-        k = k0
-        while k < k1:
-            while start[ii + 1] <= k:
-                ii += 1
-            kend = min(start[ii + 1], k1)
-            xi, yi, zi, hdi = x[ii, 0], x[ii, 1], x[ii, 2], 0.5 * d[ii]
-            for kk in range(k, kend):
-                j = idx[kk]
-                b = kk - k0
-                gx[b] = x[j, 0] - xi
-                gy[b] = x[j, 1] - yi
-                gz[b] = x[j, 2] - zi
-                gs[b] = hdi + 0.5 * d[j]
-            k = kend
-        pair_block(law, k1 - k0, box, gx, gy, gz, gs, ge)
-        k = k0
-        while i_done < n:
-            i = i_done
-            kend = min(start[i + 1], k1)
-            fxi, fyi, fzi = f[i, 0], f[i, 1], f[i, 2]
-            for kk in range(k, kend):
-                j = idx[kk]
-                b = kk - k0
-                fn = gs[b]
-                fx, fy, fz = gx[b], gy[b], gz[b]
-                if has_pair_forces(effects):
-                    if fn > 0.0:
-                        dx = x[j, 0] - x[i, 0]
-                        dx -= lx * np.rint(dx * ilx)
-                        dy = x[j, 1] - x[i, 1]
-                        dy -= ly * np.rint(dy * ily)
-                        dz = x[j, 2] - x[i, 2]
-                        dz -= lz * np.rint(dz * ilz)
-                        r = np.sqrt(dx * dx + dy * dy + dz * dz)
-                        px, py, pz = apply_pair_forces(
-                            effects, i, j, dx, dy, dz, r, 0.5 * (d[i] + d[j]), x, v
-                        )
-                        fx += px
-                        fy += py
-                        fz += pz
-                energy += ge[b]
-                fsum += fn
-                ncont += fn > 0.0
-                fxi -= fx
-                fyi -= fy
-                fzi -= fz
-                f[j, 0] += fx
-                f[j, 1] += fy
-                f[j, 2] += fz
-            f[i, 0] = fxi
-            f[i, 1] = fyi
-            f[i, 2] = fzi
-            k = kend
-            if start[i + 1] > k1:
-                break
-            # f[i] is complete here: rows only hold j > i (see neighbours).
-            apply_particle_forces(effects, i, x, v, f)
-            fxi, fyi, fzi = f[i, 0], f[i, 1], f[i, 2]
-            vx, vy, vz = v[i, 0], v[i, 1], v[i, 2]
-            p_fv += fxi * vx + fyi * vy + fzi * vz
-            f2 = fxi * fxi + fyi * fyi + fzi * fzi
-            ff += f2
-            vv += vx * vx + vy * vy + vz * vz
-            fmax2 = max(fmax2, f2)
-            i_done += 1
-        k0 = k1
-    return energy, fsum, ncont, p_fv, ff, vv, fmax2
+        nb = k1 - k0
+        if upd.active:
+            need = np.int64(pmax[k1 - 1]) + 1
+            a1, a2, v2max = update_range(moved, need, x, v, f, xref, upd, a1, a2, v2max)
+            moved = max(moved, need)
+        for b in range(nb):
+            i = pi[k0 + b]
+            j = idx[k0 + b]
+            gx[b] = x[j, 0] - x[i, 0]
+            gy[b] = x[j, 1] - x[i, 1]
+            gz[b] = x[j, 2] - x[i, 2]
+            gs[b] = 0.5 * (d[i] + d[j])
+        pair_block(law, nb, box, gx, gy, gz, gs, ge)
+        for b in range(nb):
+            i = pi[k0 + b]
+            j = idx[k0 + b]
+            fn = gs[b]
+            fx, fy, fz = gx[b], gy[b], gz[b]
+            if has_pair_forces(effects):
+                if fn > 0.0:
+                    dx = x[j, 0] - x[i, 0]
+                    dx -= lx * np.rint(dx * ilx)
+                    dy = x[j, 1] - x[i, 1]
+                    dy -= ly * np.rint(dy * ily)
+                    dz = x[j, 2] - x[i, 2]
+                    dz -= lz * np.rint(dz * ilz)
+                    r = np.sqrt(dx * dx + dy * dy + dz * dz)
+                    px, py, pz = apply_pair_forces(
+                        effects, i, j, dx, dy, dz, r, 0.5 * (d[i] + d[j]), x, v
+                    )
+                    fx += px
+                    fy += py
+                    fz += pz
+            energy += ge[b]
+            fsum += fn
+            ncont += fn > 0.0
+            f[i, 0] -= fx
+            f[i, 1] -= fy
+            f[i, 2] -= fz
+            f[j, 0] += fx
+            f[j, 1] += fy
+            f[j, 2] += fz
+        # f[i] is complete for every i below the last row of the block
+        upto = np.int64(pi[k1 - 1]) if k1 < m else n
+        p_fv, ff, vv, fmax2 = _finish(done, upto, x, v, f, effects, p_fv, ff, vv, fmax2)
+        done = upto
+    if upd.active:
+        a1, a2, v2max = update_range(moved, n, x, v, f, xref, upd, a1, a2, v2max)
+    p_fv, ff, vv, fmax2 = _finish(done, n, x, v, f, effects, p_fv, ff, vv, fmax2)
+    return energy, fsum, ncont, p_fv, ff, vv, fmax2, a1, a2, v2max
+
+
+@njit(cache=True, error_model="numpy")
+def _finish(lo, hi, x, v, f, effects, p_fv, ff, vv, fmax2):
+    """Particle effects and FIRE sums of the particles lo..hi-1 (forces complete)."""
+    for i in range(lo, hi):
+        apply_particle_forces(effects, i, x, v, f)
+        fxi, fyi, fzi = f[i, 0], f[i, 1], f[i, 2]
+        vx, vy, vz = v[i, 0], v[i, 1], v[i, 2]
+        p_fv += fxi * vx + fyi * vy + fzi * vz
+        f2 = fxi * fxi + fyi * fyi + fzi * fzi
+        ff += f2
+        vv += vx * vx + vy * vy + vz * vz
+        fmax2 = max(fmax2, f2)
+    return p_fv, ff, vv, fmax2
 
 
 @njit(cache=True)

@@ -1,7 +1,9 @@
 """Reference for the benchmark: FIRE 2.0 hand-written for the frictionless Hertz scene.
 
-Same algorithm, blocking and numerics as :func:`loosejam.dem.fire.fire_kernel`, but
-with the Hertz law written out and no effect hooks at all; the benchmark compares the
+Same algorithm, blocking, fusion and numerics as
+:func:`loosejam.dem.fire.fire_kernel` (flat pair list, update fused into the force
+pass when the speed bound allows), but with the Hertz law written out and no effect
+hooks at all; the benchmark compares the
 scene-assembled kernel against it (``python -m loosejam.dem.bench --compare``). Not
 used by the engine. Keep it in step with ``fire.py`` / ``forces.py`` by hand.
 """
@@ -11,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from loosejam.dem.fire import _max_disp2, _max_growth
-from loosejam.dem.forces import PAIR_BLOCK, R_FLOOR
-from loosejam.dem.neighbours import rebuild
+from loosejam.dem.fire import _max_growth, may_fuse
+from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, R_FLOOR, Update, update_range
+from loosejam.dem.neighbours import largest_displacements, needs_rebuild, pair_rows, rebuild
 
 __all__ = ["fire_hertz_handwritten"]
 
@@ -45,15 +47,16 @@ def _hertz_block(nb, box, gx, gy, gz, gs, ge):
 
 
 @njit(cache=True, error_model="numpy")
-def _hertz_forces(x, d, v, f, start, idx, box, buf):
+def _hertz_forces(x, d, v, f, xref, rows, idx, m, box, buf, upd):
     n = x.shape[0]
-    m = start[n]
-    nbuf = buf.shape[1]
+    nbuf = buf.shape[1] - BUF_PAD
     gx = buf[0]
     gy = buf[1]
     gz = buf[2]
     gs = buf[3]
     ge = buf[4]
+    pi = rows[0]
+    pmax = rows[1]
     energy = 0.0
     fsum = 0.0
     ncont = 0
@@ -61,78 +64,85 @@ def _hertz_forces(x, d, v, f, start, idx, box, buf):
     ff = 0.0
     vv = 0.0
     fmax2 = 0.0
-    i_done = 0
-    k0 = 0
-    while i_done < n:
+    a1 = 0.0
+    a2 = 0.0
+    v2max = 0.0
+    done = 0
+    moved = 0
+    for k0 in range(0, m, nbuf):
         k1 = min(k0 + nbuf, m)
-        ii = i_done
-        k = k0
-        while k < k1:
-            while start[ii + 1] <= k:
-                ii += 1
-            kend = min(start[ii + 1], k1)
-            xi, yi, zi, hdi = x[ii, 0], x[ii, 1], x[ii, 2], 0.5 * d[ii]
-            for kk in range(k, kend):
-                j = idx[kk]
-                b = kk - k0
-                gx[b] = x[j, 0] - xi
-                gy[b] = x[j, 1] - yi
-                gz[b] = x[j, 2] - zi
-                gs[b] = hdi + 0.5 * d[j]
-            k = kend
-        _hertz_block(k1 - k0, box, gx, gy, gz, gs, ge)
-        k = k0
-        while i_done < n:
-            i = i_done
-            kend = min(start[i + 1], k1)
+        nb = k1 - k0
+        if upd.active:
+            need = np.int64(pmax[k1 - 1]) + 1
+            a1, a2, v2max = update_range(moved, need, x, v, f, xref, upd, a1, a2, v2max)
+            moved = max(moved, need)
+        for b in range(nb):
+            i = pi[k0 + b]
+            j = idx[k0 + b]
+            gx[b] = x[j, 0] - x[i, 0]
+            gy[b] = x[j, 1] - x[i, 1]
+            gz[b] = x[j, 2] - x[i, 2]
+            gs[b] = 0.5 * (d[i] + d[j])
+        _hertz_block(nb, box, gx, gy, gz, gs, ge)
+        for b in range(nb):
+            i = pi[k0 + b]
+            j = idx[k0 + b]
+            fn = gs[b]
+            fx, fy, fz = gx[b], gy[b], gz[b]
+            energy += ge[b]
+            fsum += fn
+            ncont += fn > 0.0
+            f[i, 0] -= fx
+            f[i, 1] -= fy
+            f[i, 2] -= fz
+            f[j, 0] += fx
+            f[j, 1] += fy
+            f[j, 2] += fz
+        upto = np.int64(pi[k1 - 1]) if k1 < m else n
+        for i in range(done, upto):
             fxi, fyi, fzi = f[i, 0], f[i, 1], f[i, 2]
-            for kk in range(k, kend):
-                j = idx[kk]
-                b = kk - k0
-                fn = gs[b]
-                fx, fy, fz = gx[b], gy[b], gz[b]
-                energy += ge[b]
-                fsum += fn
-                ncont += fn > 0.0
-                fxi -= fx
-                fyi -= fy
-                fzi -= fz
-                f[j, 0] += fx
-                f[j, 1] += fy
-                f[j, 2] += fz
-            f[i, 0] = fxi
-            f[i, 1] = fyi
-            f[i, 2] = fzi
-            k = kend
-            if start[i + 1] > k1:
-                break
             vx, vy, vz = v[i, 0], v[i, 1], v[i, 2]
             p_fv += fxi * vx + fyi * vy + fzi * vz
             f2 = fxi * fxi + fyi * fyi + fzi * fzi
             ff += f2
             vv += vx * vx + vy * vy + vz * vz
             fmax2 = max(fmax2, f2)
-            i_done += 1
-        k0 = k1
-    return energy, fsum, ncont, p_fv, ff, vv, fmax2
+        done = upto
+    if upd.active:
+        a1, a2, v2max = update_range(moved, n, x, v, f, xref, upd, a1, a2, v2max)
+    for i in range(done, n):
+        fxi, fyi, fzi = f[i, 0], f[i, 1], f[i, 2]
+        vx, vy, vz = v[i, 0], v[i, 1], v[i, 2]
+        p_fv += fxi * vx + fyi * vy + fzi * vz
+        f2 = fxi * fxi + fyi * fyi + fzi * fzi
+        ff += f2
+        vv += vx * vx + vy * vy + vz * vz
+        fmax2 = max(fmax2, f2)
+    return energy, fsum, ncont, p_fv, ff, vv, fmax2, a1, a2, v2max
 
 
 @njit(cache=True)
 def fire_hertz_handwritten(
-    x, d, v, f, xref, dref, perm, start, idx, box, skin, fc, max_steps, rebuild_first
+    x, d, v, f, xref, dref, perm, start, idx, rows, box, skin, fc, max_steps, rebuild_first
 ):
-    """FIRE 2.0 with tolerances 0 for max_steps steps; returns (idx, rebuilds, energy)."""
+    """FIRE 2.0 with tolerances 0 for max_steps steps; returns (idx, rows, rebuilds,
+    energy)."""
     n = x.shape[0]
     n_rebuilds = 0
     growth = _max_growth(d, dref)
-    if rebuild_first or 2.0 * np.sqrt(_max_disp2(x, xref)) + growth >= skin:
+    a1, a2 = largest_displacements(x, xref)
+    if rebuild_first or needs_rebuild(a1, a2, growth, skin):
         idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+        rows = pair_rows(start, idx, rows)
         n_rebuilds += 1
         growth = 0.0
+        a1 = a2 = 0.0
     v[:, :] = 0.0
     f[:, :] = 0.0
-    buf = np.empty((5, PAIR_BLOCK))
-    energy, _, _, pfv, ff, vv, fmax2 = _hertz_forces(x, d, v, f, start, idx, box, buf)
+    buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
+    energy, _, _, pfv, ff, vv, fmax2, _, _, _ = _hertz_forces(
+        x, d, v, f, xref, rows, idx, start[n], box, buf, NO_UPDATE
+    )
     dt = fc.dt_start
     alpha = fc.alpha_start
     n_pos = 0
@@ -172,39 +182,34 @@ def fire_hertz_handwritten(
             vpost = dte * fnorm
         else:
             vpost = np.sqrt(max(vv + 2.0 * dte * pfv + dte * dte * ff, 0.0))
-        mix_a = 1.0 - alpha
-        mix_b = alpha * vpost * inv_fnorm
         back = 0.5 * dt_prev if reset else 0.0
-        keep = 0.0 if reset else 1.0
-        u2max = 0.0
-        v2max = 0.0
-        for i in range(n):
-            fx, fy, fz = f[i, 0], f[i, 1], f[i, 2]
-            vx, vy, vz = v[i, 0], v[i, 1], v[i, 2]
-            px = x[i, 0] - back * vx
-            py = x[i, 1] - back * vy
-            pz = x[i, 2] - back * vz
-            vx = mix_a * (keep * vx + dte * fx) + mix_b * fx
-            vy = mix_a * (keep * vy + dte * fy) + mix_b * fy
-            vz = mix_a * (keep * vz + dte * fz) + mix_b * fz
-            px += dte * vx
-            py += dte * vy
-            pz += dte * vz
-            x[i, 0], x[i, 1], x[i, 2] = px, py, pz
-            v[i, 0], v[i, 1], v[i, 2] = vx, vy, vz
-            f[i, 0] = 0.0
-            f[i, 1] = 0.0
-            f[i, 2] = 0.0
-            ux = px - xref[i, 0]
-            uy = py - xref[i, 1]
-            uz = pz - xref[i, 2]
-            u2max = max(u2max, ux * ux + uy * uy + uz * uz)
-            v2max = max(v2max, vx * vx + vy * vy + vz * vz)
+        upd = Update(True, back, 0.0 if reset else 1.0, 1.0 - alpha, alpha * vpost * inv_fnorm, dte)
         dt_prev = dte
-        vmax = np.sqrt(v2max)
-        if 2.0 * np.sqrt(u2max) + growth >= skin:
-            idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-            n_rebuilds += 1
-            growth = 0.0
-        energy, _, _, pfv, ff, vv, fmax2 = _hertz_forces(x, d, v, f, start, idx, box, buf)
-    return idx, n_rebuilds, energy
+        if may_fuse(a1, a2, back * vmax + dte * vb, growth, skin):
+            energy, _, _, pfv, ff, vv, fmax2, a1, a2, v2max = _hertz_forces(
+                x, d, v, f, xref, rows, idx, start[n], box, buf, upd
+            )
+            vmax = np.sqrt(v2max)
+            if needs_rebuild(a1, a2, growth, skin):
+                idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+                rows = pair_rows(start, idx, rows)
+                n_rebuilds += 1
+                growth = 0.0
+                a1 = a2 = 0.0
+                f[:, :] = 0.0
+                energy, _, _, pfv, ff, vv, fmax2, _, _, _ = _hertz_forces(
+                    x, d, v, f, xref, rows, idx, start[n], box, buf, NO_UPDATE
+                )
+        else:
+            a1, a2, v2max = update_range(0, n, x, v, f, xref, upd, 0.0, 0.0, 0.0)
+            vmax = np.sqrt(v2max)
+            if needs_rebuild(a1, a2, growth, skin):
+                idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
+                rows = pair_rows(start, idx, rows)
+                n_rebuilds += 1
+                growth = 0.0
+                a1 = a2 = 0.0
+            energy, _, _, pfv, ff, vv, fmax2, _, _, _ = _hertz_forces(
+                x, d, v, f, xref, rows, idx, start[n], box, buf, NO_UPDATE
+            )
+    return idx, rows, n_rebuilds, energy

@@ -15,14 +15,20 @@ the sorted arrays; ``perm[k]`` is the original index of sorted particle k.
 Verlet half list. Row i of the CSR list (``start[i]:start[i+1]`` in ``idx``) holds the
 j > i with r_ij < sigma_ij + skin at build time (sigma_ij = (d_i + d_j)/2). Because
 rows are processed in increasing i and only hold j > i, the force on i is complete
-after row i: the force pass fuses per-particle work (effects, FIRE sums) into it.
+after row i. For the per-step pass the list is also stored flat (:func:`pair_rows`):
+``rows[0, k]`` is the row (i) of pair k and ``rows[1, k]`` the largest j of pairs
+0..k, so a pass over blocks of pairs needs no per-row loop (no row-end branch
+mispredictions) and knows which particles a block touches.
 
 Rebuild rule (stays correct when diameters or box change). A pair missing from the
 list had r >= sigma_b + skin at build. After displacements u_i and a diameter growth
-delta_d_i = d_i - d_i(build), it can only touch if
-2 max|u| + max(0, max delta_d) >= skin, since r >= r_b - |u_i| - |u_j| and
-sigma_ij - sigma_b <= max delta_d. The list is rebuilt when this holds. Any box change
-invalidates the list (the grid and the minimum image depend on it).
+delta_d_i = d_i - d_i(build), r >= r_b - |u_i| - |u_j| >= r_b - (u_(1) + u_(2)), with
+u_(1) >= u_(2) the two largest |u| (i != j), and sigma_ij - sigma_b <= max delta_d.
+So it can only touch if u_(1) + u_(2) + max(0, max delta_d) >= skin, and the list is
+rebuilt when this holds. This is tighter than the textbook 2 max|u| (Allen &
+Tildesley, 2nd ed., Sec. 5.3), which matters at large N where the largest
+displacement is an outlier. Any box change invalidates the list (the grid and the
+minimum image depend on it).
 """
 
 from __future__ import annotations
@@ -34,7 +40,7 @@ from numba import njit
 
 from loosejam.dem.state import as_box, as_diameters, as_positions, check_box_fits
 
-__all__ = ["NeighbourCache", "build_list", "contacts", "pairs_within"]
+__all__ = ["NeighbourCache", "build_list", "contacts", "pair_rows", "pairs_within"]
 
 
 @njit(cache=True)
@@ -217,7 +223,7 @@ def rebuild(x, d, v, xref, dref, perm, box, skin, start, idx):
         perm[k] = ptmp[order[k]]
     m = half_list(x, d, box, nx, ny, nz, cell_start, skin, start, idx)
     if m > idx.shape[0]:
-        idx = np.empty(m + m // 4 + 16, dtype=np.int32)
+        idx = np.empty(m + m // 4 + 16, dtype=np.uint32)
         half_list(x, d, box, nx, ny, nz, cell_start, skin, start, idx)
     xref[:, :] = x
     dref[:] = d
@@ -225,18 +231,54 @@ def rebuild(x, d, v, xref, dref, perm, box, skin, start, idx):
 
 
 @njit(cache=True)
-def needs_rebuild(x, xref, d, dref, skin):
-    """The rebuild rule of the module docstring (x, xref in the same unwrapped frame)."""
-    n = x.shape[0]
-    u2 = 0.0
-    grow = 0.0
+def pair_rows(start, idx, rows):
+    """Fill rows (2, >= m) with the row of each pair and the running max of j; return it.
+
+    rows is reallocated (and returned) when shorter than the list. Indices are
+    uint32 (as idx): numba adds no negative-index wraparound to unsigned indexing,
+    which takes ~10 % off the gather and scatter loops.
+    """
+    n = start.shape[0] - 1
+    m = start[n]
+    if rows.shape[1] < m:
+        rows = np.empty((2, idx.shape[0]), dtype=np.uint32)
+    jmax = 0
     for i in range(n):
+        for k in range(start[i], start[i + 1]):
+            rows[0, k] = i
+            jmax = max(jmax, np.int64(idx[k]))
+            rows[1, k] = jmax
+    return rows
+
+
+@njit(cache=True)
+def top_two(u2, a1, a2):
+    """Update the two largest values (a1 >= a2) with u2."""
+    if u2 > a2:
+        if u2 > a1:
+            return u2, a1
+        return a1, u2
+    return a1, a2
+
+
+@njit(cache=True)
+def largest_displacements(x, xref):
+    """Squares of the two largest |x_i - xref_i| (different particles)."""
+    a1 = 0.0
+    a2 = 0.0
+    for i in range(x.shape[0]):
         dx = x[i, 0] - xref[i, 0]
         dy = x[i, 1] - xref[i, 1]
         dz = x[i, 2] - xref[i, 2]
-        u2 = max(u2, dx * dx + dy * dy + dz * dz)
-        grow = max(grow, d[i] - dref[i])
-    return 2.0 * np.sqrt(u2) + grow >= skin
+        a1, a2 = top_two(dx * dx + dy * dy + dz * dz, a1, a2)
+    return a1, a2
+
+
+@njit(cache=True)
+def needs_rebuild(a1, a2, grow, skin):
+    """The rebuild rule of the module docstring from the squared two largest
+    displacements a1 >= a2 (x, xref in the same unwrapped frame) and the growth."""
+    return np.sqrt(a1) + np.sqrt(a2) + max(grow, 0.0) >= skin
 
 
 def estimate_capacity(n: int, box: np.ndarray, cutoff: float) -> int:
@@ -250,7 +292,8 @@ class NeighbourCache:
     """The engine's sorted working copy of a state and its Verlet list.
 
     Sorted arrays: x (N, 3), d (N,), xref/dref (at build), perm (sorted -> original),
-    CSR list start (N+1,) / idx; box and skin of the build.
+    CSR list start (N+1,) / idx (uint32), its flat form rows (2, len(idx); see
+    :func:`pair_rows`); box and skin of the build.
     """
 
     x: np.ndarray
@@ -260,6 +303,7 @@ class NeighbourCache:
     perm: np.ndarray
     start: np.ndarray
     idx: np.ndarray
+    rows: np.ndarray
     box: np.ndarray
     skin: float
 
@@ -274,7 +318,8 @@ class NeighbourCache:
             dref=np.array(diameters, dtype=np.float64),
             perm=np.arange(n, dtype=np.int64),
             start=np.zeros(n + 1, dtype=np.int64),
-            idx=np.empty(cap, dtype=np.int32),
+            idx=np.empty(cap, dtype=np.uint32),
+            rows=np.empty((2, cap), dtype=np.uint32),
             box=box.copy(),
             skin=float(skin),
         )
@@ -312,6 +357,7 @@ def build_list(positions, diameters, box, skin: float) -> NeighbourCache:
         cache.start,
         cache.idx,
     )
+    cache.rows = pair_rows(cache.start, cache.idx, cache.rows)
     return cache
 
 

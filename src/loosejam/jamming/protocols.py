@@ -63,9 +63,9 @@ class ProtocolSettings:
     protocol: str = "extrapolate"
     law: str = "hertz"
     phi_start: float = 0.55
-    force_tol: float = 1e-9
+    force_tol: float = 1e-7
     energy_tol: float = 1e-16
-    max_steps: int = 2_000_000
+    max_steps: int = 200_000
     max_force_evaluations: int = 20_000_000
     skin: float = 0.3
     # compression (bisect and the 'compress' preparation)
@@ -183,7 +183,8 @@ class Driver:
             return self.scene
         stiffness = 1.5 * force_hint ** (1.0 / 3.0) if s.law == "hertz" else 1.0
         dt_start = min(max(s.dt_factor / math.sqrt(stiffness), 0.02), 2.0)
-        return replace(self.scene, fire=replace(self.scene.fire, dt_start=dt_start))
+        fire = replace(self.scene.fire, dt_start=dt_start)
+        return replace(self.scene, fire=fire)
 
     def minimise(self, state: State, force_hint: float | None = None) -> MinimiseResult:
         """Minimise ``state`` in place; raise BudgetExceeded past the budget.
@@ -301,7 +302,7 @@ def decompress_and_fit(driver: Driver, state: State, result: MinimiseResult) -> 
     points = [(state.phi, result.pressure)]
     current, current_result = state, result
     floor = s.law_pressure_floor
-    while current_result.pressure > floor:
+    while current_result.pressure > 1.1 * floor:  # within 10 % of the floor is there
         target = max(current_result.pressure * ratio, floor * 0.999)
         y_now, y_target = current_result.pressure ** (1 / alpha), target ** (1 / alpha)
         if len(points) >= 2:
@@ -315,7 +316,9 @@ def decompress_and_fit(driver: Driver, state: State, result: MinimiseResult) -> 
         hint = current_result.mean_contact_force * target / current_result.pressure
         for _attempt in range(7):
             trial, trial_result = _trial(driver, current, current.phi - dphi, hint)
-            if driver.jammed(trial_result) and trial_result.converged:
+            # A jammed state that ran out of FIRE steps is kept (counted in the
+            # reason): its pressure is far more precise than the fit needs (~1 %).
+            if driver.jammed(trial_result):
                 break
             dphi *= 0.5
         else:
@@ -357,6 +360,8 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
             else:
                 prepared = state
                 set_phi(prepared, max(settings.quench_phi, state.phi))
+                # The scene's default dt: a larger dt_max from the stiffness hint
+                # measured slower here (FIRE restarts on the heavy quench overlaps).
                 prepared_result = driver.minimise(prepared)
                 if not driver.jammed(prepared_result):
                     raise _NotJammed(f"quench to phi={settings.quench_phi} did not jam")

@@ -77,7 +77,7 @@ properties:
                       description: Packing fraction of the random start}
           quench_phi: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.68,
                        description: "extrapolate/quench: packing fraction quenched to"}
-          force_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-9,
+          force_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-7,
                       description: FIRE stops at max force < force_tol x mean contact force}
           energy_tol: {type: number, minimum: 0, default: 1.0e-16,
                        description: Energy per particle below which a state is unjammed}
@@ -95,7 +95,7 @@ properties:
                        description: "bisect: stop when the bracket is narrower than this"}
           strain_step: {type: number, exclusiveMinimum: 0, default: 2.0e-4,
                         description: "paper: relative compression of L_z per step once jammed"}
-          max_steps: {type: integer, minimum: 1, default: 2000000,
+          max_steps: {type: integer, minimum: 1, default: 200000,
                       description: FIRE iterations allowed per minimisation}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
                                   description: Budget per packing; past it status is not converged}

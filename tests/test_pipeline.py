@@ -1,0 +1,160 @@
+"""The reduced workflow end to end (tests/config_ci.yaml), and its use cases.
+
+The module fixture runs ``snakemake --cores 2 --configfile tests/config_ci.yaml`` once
+in a copy of the repository; the tests check the dataset it produced and what a
+config edit, a kill or a non-converging packing do to the next run.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from .workflow_copy import ROOT, snakemake, workflow_copy
+
+CI = ["--configfile", "tests/config_ci.yaml"]
+
+
+@pytest.fixture(scope="module")
+def ci_run(tmp_path_factory):
+    workdir = workflow_copy(tmp_path_factory.mktemp("workflow"))
+    done = snakemake(workdir, "--cores", "2", *CI)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return workdir
+
+
+def _ci_config() -> dict:
+    return yaml.safe_load((ROOT / "tests" / "config_ci.yaml").read_text())
+
+
+def test_dataset_has_schema_coordinates_and_provenance(ci_run):
+    cfg = _ci_config()
+    with xr.open_dataset(ci_run / "results_ci" / "phi_rcp.nc") as ds:
+        assert list(ds.Rr.values) == cfg["grid"]["size_ratio"]
+        assert list(ds.Xs.values) == cfg["grid"]["x_small"]
+        assert list(ds.seed.values) == cfg["grid"]["seeds"]
+        for name in ("Rr", "Xs", "seed"):
+            assert ds[name].attrs["units"] == "1" and ds[name].attrs["long_name"]
+        for name in ("phi_j", "z_backbone", "q6", "cpu_seconds", "force_evaluations",
+                     "phi_j_mean", "phi_j_sem", "delta", "delta_err", "status"):
+            assert name in ds and "long_name" in ds[name].attrs
+        assert ds.status.attrs["flag_meanings"] == "ok not_converged failed missing"
+        for key in ("Conventions", "title", "references", "source", "git_commit",
+                    "config_json", "library_versions"):
+            assert ds.attrs[key]
+
+
+def test_no_unexplained_nan_and_mono_points_share_one_simulation(ci_run):
+    with xr.open_dataset(ci_run / "results_ci" / "phi_rcp.nc") as ds:
+        ok = ds.status == 0
+        assert bool(ds.phi_j.where(ok).notnull().sum() == ok.sum())
+        assert bool(ds.phi_j.where(~ok).isnull().all())
+        # (0.85, 0), (1, 0), (1, 0.1), (1, 0.5) are the mono packing: identical phi_J.
+        mono = ds.phi_j.sel(Rr=1.0, Xs=0.0)
+        for rr, xs in [(0.85, 0.0), (1.0, 0.1), (1.0, 0.5)]:
+            np.testing.assert_array_equal(ds.phi_j.sel(Rr=rr, Xs=xs), mono)
+        assert float(ds.delta.sel(Rr=0.85, Xs=0.0)) == 0.0
+        # Jammed, isostatic, disordered (N = 256: wide bounds).
+        assert bool(((ds.phi_j > 0.61) & (ds.phi_j < 0.67)).where(ok, True).all())
+        assert bool((ds.z_backbone.where(ok) > 5.9).where(ok, True).all())
+    packings = sorted((ci_run / "results_ci" / "packings").glob("*.nc"))
+    assert len(packings) == 2 * 3  # mono + (0.85, 0.1) + (0.85, 0.5), two seeds
+    with xr.open_dataset(ci_run / "results_ci/packings/Rr~0.85_Xs~0.1_seed~1.nc") as one:
+        assert "positions" in one  # a Figure 2 point keeps its positions
+    with xr.open_dataset(ci_run / "results_ci/packings/Rr~0.85_Xs~0.5_seed~1.nc") as one:
+        assert "positions" not in one
+
+
+def _write_config(workdir: Path, name: str, **changes) -> list[str]:
+    cfg = _ci_config()
+    for section, values in changes.items():
+        if isinstance(values, dict):
+            cfg.setdefault(section, {}).update(values)
+        else:
+            cfg[section] = values
+    (workdir / "tests" / name).write_text(yaml.safe_dump(cfg))
+    return ["--configfile", f"tests/{name}"]
+
+
+def _planned_jobs(dry_run_stdout: str) -> dict[str, int]:
+    jobs, started = {}, False
+    for line in dry_run_stdout.splitlines():
+        parts = line.split()
+        if parts[:2] == ["job", "count"]:
+            started = True
+            continue
+        if started and len(parts) == 2 and parts[1].isdigit():
+            if parts[0] == "total":
+                break
+            jobs[parts[0]] = int(parts[1])
+    return jobs
+
+
+def test_adding_an_x_small_value_plans_only_the_new_jobs(ci_run):
+    config = _write_config(ci_run, "more.yaml", grid={"x_small": [0.0, 0.1, 0.3, 0.5]})
+    done = snakemake(ci_run, "--cores", "2", "-n", *config)
+    assert done.returncode == 0, done.stderr
+    planned = _planned_jobs(done.stdout + done.stderr)
+    assert planned.get("jam") == 2  # (0.85, 0.3) for two seeds; (1, 0.3) is mono
+    assert set(planned) <= {"jam", "aggregate", "theory", "all"}
+    assert "Rr~0.85_Xs~0.3_seed~1" in done.stdout + done.stderr
+
+
+def test_killed_run_loses_nothing_finished_and_completes(ci_run):
+    config = _write_config(ci_run, "kill.yaml", grid={"seeds": [1, 2, 3, 4]})
+    packings = ci_run / "results_ci" / "packings"
+    before = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "snakemake", "--cores", "1", *config],
+        cwd=ci_run, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline:
+        if len(list(packings.glob("*seed~3.nc"))) >= 1:
+            break
+        time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGKILL)  # the whole group: snakemake and its job
+    proc.wait(timeout=60)
+    finished = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")}
+    assert len(finished) > len(before)
+    done = snakemake(ci_run, "--cores", "2", "--rerun-incomplete", *config)
+    assert done.returncode == 0, done.stderr[-3000:]
+    after = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")}
+    assert len(after) == 3 * 4
+    for name, stamp in finished.items():
+        assert after[name] == stamp, f"{name} was redone"
+
+
+def test_non_converging_packings_end_as_status_and_still_aggregate(tmp_path):
+    workdir = workflow_copy(tmp_path)
+    config = _write_config(
+        workdir, "budget.yaml", output_dir="results_budget",
+        grid={"size_ratio": [0.85, 1.0], "x_small": [0.0, 0.1], "seeds": [1]},
+        simulation={"n_particles": 64, "protocol_settings": {"max_force_evaluations": 3000}},
+    )
+    done = snakemake(workdir, "--cores", "2", *config)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "not ok" in done.stdout + done.stderr  # the count is printed at the end
+    with xr.open_dataset(workdir / "results_budget" / "phi_rcp.nc") as ds:
+        assert bool((ds.status == 1).all()) and bool(ds.phi_j.isnull().all())
+        assert "budget" in str(ds.status_reason.values.ravel()[0])
+
+
+def test_lint_is_clean_and_full_grid_dry_runs(tmp_path):
+    workdir = workflow_copy(tmp_path)
+    done = snakemake(workdir, "--lint", timeout=120)
+    assert done.returncode == 0, done.stdout + done.stderr
+    done = snakemake(workdir, "-n", "--cores", "2", timeout=120)
+    assert done.returncode == 0, done.stderr
+    # 6 x 10 grid, 5 seeds: 41 distinct compositions (mono once) x 5 = 205 jam jobs.
+    assert _planned_jobs(done.stdout + done.stderr)["jam"] == 205
