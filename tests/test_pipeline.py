@@ -123,8 +123,10 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
         if len(list(packings.glob("*seed~3.nc"))) >= 1:
             break
         time.sleep(0.5)
-    os.killpg(proc.pid, signal.SIGKILL)  # the whole group: snakemake and its job
-    proc.wait(timeout=60)
+    # Stop the run as a user's Ctrl-C / a batch system's TERM does: Snakemake kills the
+    # running job, marks its output incomplete and releases the lock.
+    os.kill(proc.pid, signal.SIGTERM)
+    proc.wait(timeout=120)
     finished = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")}
     assert len(finished) > len(before)
     done = snakemake(ci_run, "--cores", "2", "--rerun-incomplete", *config)

@@ -7,8 +7,8 @@ Studies (each prints one line per packing and name=value summary lines):
   force tolerance / 10, one more step per decade); prints the largest per-sample
   change of phi_J, ``max_abs_change=<value>`` last.
 * ``compare``: ``bisect``, ``extrapolate`` with each preparation, and ``paper`` from
-  the same starts; means, scatter, per-sample offsets to bisect, force evaluations
-  and CPU seconds.
+  the same starts (``--protocols`` picks some); means, scatter, per-sample offsets to
+  bisect (or to the default when bisect is not run), force evaluations, CPU seconds.
 * ``cost``: the default protocol at ``--n`` (5000): ``median_cpu_seconds=<value>`` last.
 * ``physics``: mono and the 50:50 R_r = 1/1.4 mixture: mean phi_J, backbone Z, Q6.
 
@@ -82,13 +82,20 @@ def precision(points, seeds, n) -> None:
     print(f"max_abs_change={worst:.2e}")
 
 
-def compare(points, seeds, n) -> None:
-    """Protocols from the same starts: phi_J, offsets to bisect, cost."""
+def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS)) -> None:
+    """Protocols from the same starts: phi_J, offsets to the reference, cost.
+
+    The reference is ``bisect`` when it is among ``protocols``, else the default
+    (``extrapolate/quench``), which is then added.
+    """
+    reference = "bisect" if "bisect" in protocols else "extrapolate/quench"
+    protocols = [reference, *[p for p in protocols if p != reference]]
+    print(f"reference={reference}")
     for point in points:
         table = {}
-        for name, values in PROTOCOL_VARIANTS.items():
-            table[name] = [_run(point, s, n, values) for s in seeds]
-        ref = np.array([r.outcome.phi_j for r in table["bisect"]])
+        for name in protocols:
+            table[name] = [_run(point, s, n, PROTOCOL_VARIANTS[name]) for s in seeds]
+        ref = np.array([r.outcome.phi_j for r in table[reference]])
         for name, results in table.items():
             phi = np.array([r.outcome.phi_j for r in results])
             offset = phi - ref
@@ -133,9 +140,17 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--n", type=int, default=1000)
     parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8")
     parser.add_argument("--points", default="mono,0.9:0.1")
+    parser.add_argument("--protocols", default=",".join(PROTOCOL_VARIANTS),
+                        help=f"compare: comma list of {sorted(PROTOCOL_VARIANTS)}")
     args = parser.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",")]
     print(f"study={args.study} n={args.n} seeds={seeds}", file=sys.stderr)
+    if args.study == "compare":
+        unknown = set(args.protocols.split(",")) - set(PROTOCOL_VARIANTS)
+        if unknown:
+            parser.error(f"--protocols: unknown {sorted(unknown)}")
+        compare(_points(args.points), seeds, args.n, tuple(args.protocols.split(",")))
+        return
     STUDIES[args.study](_points(args.points), seeds, args.n)
 
 
