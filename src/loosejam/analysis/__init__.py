@@ -8,7 +8,9 @@ and ``loosejam.dem.pairs_within`` return them. Every function here is pure; only
 
 Modules: ``contacts`` (Z, rattlers, isostaticity), ``order`` (Steinhardt Q6, crystal
 fraction), ``pair_correlation`` (paper Eq. 14, Figure 2), ``observables`` (everything
-per packing in one dataclass), ``lattices`` (FCC, HCP, ideal gas for tests).
+per packing in one dataclass), ``lattices`` (FCC, HCP, ideal gas for tests),
+``valley`` (the verdict on Delta < 0 from the aggregate dataset: standard errors,
+Welch t-tests, seeds needed).
 """
 
 from .contacts import (
@@ -46,9 +48,19 @@ from .pair_correlation import (
     shell_edges,
     shell_volumes,
 )
+from .valley import (
+    ValleyMinimum,
+    deepest_point,
+    mono_equivalent,
+    pooled_sd,
+    seeds_for_3_sigma,
+    valley_verdict,
+    verdict_summary,
+)
 
 __all__ = [
     "PackingObservables",
+    "ValleyMinimum",
     "backbone_contacts",
     "bond_coherence",
     "bond_harmonics",
@@ -56,6 +68,7 @@ __all__ = [
     "crystal_fraction",
     "crystal_like",
     "cumulative_coordination",
+    "deepest_point",
     "fcc",
     "global_bond_order",
     "hcp",
@@ -63,6 +76,7 @@ __all__ = [
     "isostatic_excess",
     "local_bond_order",
     "local_qlm",
+    "mono_equivalent",
     "observables_from_pairs",
     "packing_observables",
     "pair_correlation",
@@ -70,11 +84,15 @@ __all__ = [
     "pair_counts",
     "partial_pair_correlation",
     "peak_positions",
+    "pooled_sd",
     "rattlers_per_species",
     "remove_rattlers",
+    "seeds_for_3_sigma",
     "shell_edges",
     "shell_volumes",
     "species_from_diameters",
+    "valley_verdict",
+    "verdict_summary",
     "z_all",
     "z_backbone",
 ]

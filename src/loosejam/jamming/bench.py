@@ -4,8 +4,10 @@ Studies (each prints one line per packing and name=value summary lines):
 
 * ``precision``: the default protocol against itself with each precision knob
   tightened one notch (pressure floor / 3, fit over the lowest half decade,
-  force tolerance / 10, one more step per decade); prints the largest per-sample
-  change of phi_J, ``max_abs_change=<value>`` last.
+  force tolerance / 10, twice the FIRE steps per minimisation) and with one more
+  decompression step per decade (a change of the path, reported separately); prints
+  the largest per-sample change of phi_J over the precision knobs,
+  ``max_abs_change=<value>`` last.
 * ``compare``: ``bisect``, ``extrapolate`` with each preparation, and ``paper`` from
   the same starts (``--protocols`` picks some); means, scatter, per-sample offsets to
   bisect (or to the default when bisect is not run), force evaluations, CPU seconds.
@@ -32,6 +34,7 @@ NOTCHES = {
     "floor/3": {"pressure_floor": ProtocolSettings().pressure_floor / 3},
     "fit_half_decade": {"fit_decades": 0.5},
     "force_tol/10": {"force_tol": ProtocolSettings().force_tol / 10},
+    "max_steps*2": {"max_steps": ProtocolSettings().max_steps * 2},
     "steps_per_decade+1": {"steps_per_decade": ProtocolSettings().steps_per_decade + 1},
 }
 PROTOCOL_VARIANTS = {
@@ -77,7 +80,8 @@ def precision(points, seeds, n) -> None:
                 if name == "base":
                     continue
                 change = _run(point, seed, n, values).outcome.phi_j - base
-                worst = max(worst, abs(change))
+                if name != "steps_per_decade+1":  # a different path, not a precision knob
+                    worst = max(worst, abs(change))
                 print(f"change[{name}] Rr={point[0]} Xs={point[1]} seed={seed}: {change:+.2e}")
     print(f"max_abs_change={worst:.2e}")
 

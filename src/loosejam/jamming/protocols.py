@@ -65,7 +65,7 @@ class ProtocolSettings:
     phi_start: float = 0.55
     force_tol: float = 1e-7
     energy_tol: float = 1e-16
-    max_steps: int = 200_000
+    max_steps: int = 50_000
     max_force_evaluations: int = 20_000_000
     skin: float = 0.3
     # compression (bisect and the 'compress' preparation)

@@ -15,6 +15,15 @@ properties:
     type: string
     minLength: 1
     default: results
+  figures_dir:
+    description: >
+      Folder of the rendered figures (fig1a, fig1b, fig2 as .pdf and .png) and the
+      valley verdict table valley.csv, relative to the workflow; the committed
+      figures live in 'figures', the CI config writes its own so that a reduced run
+      never overwrites them.
+    type: string
+    minLength: 1
+    default: figures
   grid:
     description: The (R_r, X_s) grid shared by the simulations and the theory.
     type: object
@@ -95,7 +104,7 @@ properties:
                        description: "bisect: stop when the bracket is narrower than this"}
           strain_step: {type: number, exclusiveMinimum: 0, default: 2.0e-4,
                         description: "paper: relative compression of L_z per step once jammed"}
-          max_steps: {type: integer, minimum: 1, default: 200000,
+          max_steps: {type: integer, minimum: 1, default: 50000,
                       description: FIRE iterations allowed per minimisation}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
                                   description: Budget per packing; past it status is not converged}
