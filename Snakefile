@@ -5,7 +5,8 @@
 #   2. the DEM fan-out: one `jam` job per unique (R_r, X_s, seed); mono-equivalent
 #      points are simulated once per seed
 #   3. `aggregate`: results/phi_rcp.nc; `theory`: results/theory.nc on the same grid
-#   4. rule all
+#   4. `figures`: Figures 1a, 1b, 2 and the valley verdict (figures/, in the report)
+#   5. rule all
 # Physics lives in the installed package (src/loosejam); scripts/ only call it.
 
 import os
@@ -15,7 +16,7 @@ import pandas as pd
 from snakemake.utils import Paramspace, min_version, validate
 
 from loosejam.config import schema_path, validate_config
-from loosejam.workflow import jam_points, source_hash, wants_positions
+from loosejam.workflow import canonical_point, jam_points, source_hash, wants_positions
 
 min_version("8.0")
 
@@ -35,6 +36,7 @@ os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(f".numba_cache/{SOURCE}
 
 SIMULATION = config["simulation"]
 OUT = config["output_dir"]
+FIGURES = config["figures_dir"]
 JAM = Paramspace(pd.DataFrame(jam_points(config), columns=["Rr", "Xs", "seed"]),
                  filename_params="*")
 
@@ -59,6 +61,9 @@ rule all:
     input:
         f"{OUT}/phi_rcp.nc",
         f"{OUT}/theory.nc",
+        expand(f"{FIGURES}/{{stem}}.{{ext}}", stem=["fig1a", "fig1b", "fig2"],
+               ext=["pdf", "png"]),
+        f"{FIGURES}/valley.csv",
 
 
 rule jam:
@@ -113,3 +118,50 @@ rule theory:
     threads: 1
     script:
         "scripts/theory.py"
+
+
+def figure2_panels():
+    """Figure 2's panels (config simulation.save_positions) and the point simulated."""
+    n = SIMULATION["n_particles"]
+    return [{"size_ratio": float(p["size_ratio"]), "x_small": float(p["x_small"]),
+             "packing": list(canonical_point(p["size_ratio"], p["x_small"], n))}
+            for p in SIMULATION["save_positions"]]
+
+
+def figure2_packings(wildcards):
+    """The jam outputs that keep positions (the packings of Figure 2's panels)."""
+    return [f"{OUT}/packings/{pattern}.nc"
+            for pattern, row in zip(JAM.instance_patterns, JAM.dataframe.itertuples())
+            if wants_positions(config, float(row.Rr), float(row.Xs))]
+
+
+rule figures:
+    input:
+        phi_rcp=f"{OUT}/phi_rcp.nc",
+        theory=f"{OUT}/theory.nc",
+        packings=figure2_packings,
+    output:
+        fig1a_pdf=report(f"{FIGURES}/fig1a.pdf", caption="report/fig1a.rst",
+                         category="Figures", subcategory="PDF"),
+        fig1a_png=report(f"{FIGURES}/fig1a.png", caption="report/fig1a.rst",
+                         category="Figures", subcategory="Figure 1a"),
+        fig1b_pdf=report(f"{FIGURES}/fig1b.pdf", caption="report/fig1b.rst",
+                         category="Figures", subcategory="PDF"),
+        fig1b_png=report(f"{FIGURES}/fig1b.png", caption="report/fig1b.rst",
+                         category="Figures", subcategory="Figure 1b"),
+        fig2_pdf=report(f"{FIGURES}/fig2.pdf", caption="report/fig2.rst",
+                        category="Figures", subcategory="PDF"),
+        fig2_png=report(f"{FIGURES}/fig2.png", caption="report/fig2.rst",
+                        category="Figures", subcategory="Figure 2"),
+        valley=report(f"{FIGURES}/valley.csv", caption="report/valley.rst",
+                      category="Valley verdict"),
+    params:
+        panels=figure2_panels(),
+        out_dir=lambda wildcards, output: os.path.dirname(output.valley),
+    log:
+        f"{OUT}/logs/figures.log",
+    conda:
+        "envs/loosejam.yaml"
+    threads: 1
+    script:
+        "scripts/figures.py"

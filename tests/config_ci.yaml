@@ -1,6 +1,7 @@
 # Reduced grid for CI: snakemake --cores 2 --configfile tests/config_ci.yaml
 # (deep-merged over config.yaml; lists are replaced).
 output_dir: results_ci
+figures_dir: results_ci/figures
 grid:
   size_ratio: [0.85, 1.0]
   x_small: [0.0, 0.1, 0.5]

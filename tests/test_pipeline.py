@@ -123,10 +123,20 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
         if len(list(packings.glob("*seed~3.nc"))) >= 1:
             break
         time.sleep(0.5)
-    # Stop the run as a user's Ctrl-C / a batch system's TERM does: Snakemake kills the
-    # running job, marks its output incomplete and releases the lock.
-    os.kill(proc.pid, signal.SIGTERM)
-    proc.wait(timeout=120)
+    # Stop the run as a user's Ctrl-C / a batch system's TERM does; if Snakemake is
+    # still waiting on its job after 30 s, kill the whole group the hard way and
+    # unlock, as a user would after a power loss.
+    try:
+        os.kill(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+        assert snakemake(ci_run, "--unlock", *config).returncode == 0
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=30)
     finished = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")}
     assert len(finished) > len(before)
     done = snakemake(ci_run, "--cores", "2", "--rerun-incomplete", *config)

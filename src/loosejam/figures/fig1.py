@@ -178,8 +178,8 @@ def _zero_contour(ax, x, y, z, **style):
 
 
 def _interior(x, y, z):
-    """Drop the mono edges of a grid (X_s = 0, X_s = 1, R_r = 1): Delta = 0 there by
-    construction, and a contour would trace the axes instead of the valley."""
+    """Drop the mono edges of the theory grid (X_s = 0, X_s = 1, R_r = 1): Delta is 0
+    there up to round-off, whose sign would draw contours along the axes."""
     x, y = np.asarray(x), np.asarray(y)
     keep_x = (x > 0.0) & (x < 1.0)
     keep_y = y < 1.0
@@ -214,7 +214,11 @@ def figure_1b(
         bar.ax.tick_params(labelsize=6)
         bar.ax.yaxis.get_offset_text().set_fontsize(6)
         handles = []
-        sim = _zero_contour(ax, *_interior(xs, rr, delta), colors=OKABE_ITO["black"],
+        # Mono-equivalent points are Delta = 0 exactly; counted as just outside the
+        # valley, the contour closes along the axes around a valley that touches them.
+        outside = np.where(verdict.is_mono.transpose("Rr", "Xs").values,
+                           1e-9 * norm.vmax, delta)
+        sim = _zero_contour(ax, xs, rr, outside, colors=OKABE_ITO["black"],
                             linestyles=":", linewidths=1.2)
         handles.append(Line2D([], [], color="k", ls=":", lw=1.2,
                               label=r"$\Delta = 0$ DEM" + ("" if sim else " (no sign change)")))

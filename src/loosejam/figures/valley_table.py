@@ -55,5 +55,6 @@ def write_valley_csv(verdict: xr.Dataset, path: str | Path, provenance: Mapping[
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     with os.fdopen(fd, "w", newline="\n") as handle:
         handle.write("\n".join(lines) + "\n")
+    os.chmod(tmp, 0o644)  # mkstemp makes it private; the table is a shared product
     os.replace(tmp, path)
     return path

@@ -83,7 +83,7 @@ class ProtocolSettings:
     z_target: float = 6.0
     # FIRE time step scaled to the contact stiffness (see Driver.minimise)
     adaptive_dt: bool = True
-    dt_factor: float = 0.05
+    dt_factor: float = 0.025
     fire: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -177,7 +177,10 @@ class Driver:
         # Hertz contacts soften as the overlap h -> 0 (stiffness k = 1.5 sqrt(h) eps/d^2),
         # so a fixed dt that is stable at h ~ 0.1 is ~30x too small near p ~ 1e-6,
         # where FIRE then needs 1e5 steps. Scale dt_start (and dt_max = 10 dt_start)
-        # with 1/sqrt(k) from the expected mean contact force f ~ h^(3/2).
+        # with 1/sqrt(k) from the expected mean contact force f ~ h^(3/2). Velocity
+        # Verlet is stable below dt ~ 2/omega_max ~ 0.54/sqrt(k) (about ten contacts
+        # of up to 1.4 k); dt_factor = 0.025 keeps dt_max at half of that. 0.05 sat on
+        # the limit and let FIRE oscillate for 5e4 steps on some packings.
         s = self.settings
         if not s.adaptive_dt or "dt_start" in s.fire or force_hint is None or force_hint <= 0:
             return self.scene

@@ -1,0 +1,155 @@
+"""Figures on synthetic datasets: non-empty files, byte-stable reruns, provenance, p(r)."""
+
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pandas as pd
+import pytest
+from PIL import Image
+
+from loosejam.analysis import valley_verdict
+from loosejam.figures import (
+    figure_1a,
+    figure_1b,
+    figure_2,
+    make_figures,
+    pair_correlation_panels,
+    provenance_from_attrs,
+    save,
+    seed_averaged_pair_correlation,
+    shell_peaks,
+    write_valley_csv,
+)
+
+from .synthetic import (
+    ATTRS,
+    packing_dataset,
+    phi_rcp_dataset,
+    theory_dataset,
+)
+
+PROVENANCE = provenance_from_attrs(ATTRS)
+PANELS = [(0.85, 0.0), (0.85, 0.05)]
+
+
+def _fig2_data():
+    packings = {p: [packing_dataset(*p, seed=s) for s in (1, 2)] for p in PANELS}
+    return pair_correlation_panels(PANELS, packings, r_max=3.2, bin_width=0.05)
+
+
+def _render_all(out: Path) -> list[Path]:
+    ds, theory = phi_rcp_dataset(), theory_dataset()
+    files = save(figure_1a(ds, theory), out / "fig1a", PROVENANCE)
+    files += save(figure_1b(ds, theory, valley_verdict(ds), PANELS), out / "fig1b", PROVENANCE)
+    files += save(figure_2(_fig2_data()), out / "fig2", PROVENANCE)
+    files.append(write_valley_csv(valley_verdict(ds), out / "valley.csv", PROVENANCE, "x"))
+    return files
+
+
+def test_backend_is_agg():
+    assert matplotlib.get_backend().lower() == "agg"
+
+
+def test_figures_render_to_non_empty_pdf_and_png(tmp_path):
+    files = _render_all(tmp_path)
+    assert [f.name for f in files] == ["fig1a.pdf", "fig1a.png", "fig1b.pdf", "fig1b.png",
+                                       "fig2.pdf", "fig2.png", "valley.csv"]
+    for f in files:
+        assert f.stat().st_size > 1000 or f.suffix == ".csv"
+        if f.suffix == ".pdf":
+            assert f.read_bytes().startswith(b"%PDF")
+        if f.suffix == ".png":
+            with Image.open(f) as image:
+                assert image.size[0] > 500 and image.size[1] > 300
+
+
+def test_rerun_is_byte_identical(tmp_path):
+    first, second = _render_all(tmp_path / "a"), _render_all(tmp_path / "b")
+    for a, b in zip(first, second, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+
+
+def test_provenance_is_in_the_files_and_no_timestamp(tmp_path):
+    pdf, png = save(figure_2(_fig2_data()), tmp_path / "fig2", PROVENANCE)
+    with Image.open(png) as image:
+        text = image.text
+    assert text["git_commit"] == ATTRS["git_commit"]
+    assert text["config_sha256"] == PROVENANCE["config_sha256"]
+    assert text["config_json"] == ATTRS["config_json"]
+    raw = pdf.read_bytes()
+    assert ATTRS["git_commit"].encode() in raw
+    assert b"CreationDate" not in raw and b"ModDate" not in raw
+    with pytest.raises(ValueError, match="config_sha256"):
+        save(figure_2(_fig2_data()), tmp_path / "x", {"git_commit": "abc"})
+
+
+def test_valley_csv_reads_back_with_the_verdict(tmp_path):
+    ds = phi_rcp_dataset()
+    path = write_valley_csv(valley_verdict(ds), tmp_path / "valley.csv", PROVENANCE, "line")
+    lines = path.read_text().splitlines()
+    assert lines[1] == f"# git_commit: {ATTRS['git_commit']}"
+    assert lines[2] == f"# config_sha256: {PROVENANCE['config_sha256']}"
+    table = pd.read_csv(path, comment="#")
+    assert list(table.columns) == ["Rr", "Xs", "phi_s", "n_seeds", "delta", "delta_err",
+                                   "t_stat", "p_value", "significant"]
+    assert len(table) == ds.sizes["Rr"] * ds.sizes["Xs"]
+    row = table[(table.Rr == 0.9) & (table.Xs == 0.05)].iloc[0]
+    assert bool(row.significant) and row.delta == pytest.approx(float(ds.delta.sel(
+        Rr=0.9, Xs=0.05)), rel=1e-6)
+
+
+def test_pair_correlation_is_in_units_of_the_packings_large_diameter():
+    data = _fig2_data()
+    # r_max lowered to half the box in d_l: fcc(3) has L = 3 sqrt(2) nn.
+    assert data.attrs["r_max"] == pytest.approx(1.5 * np.sqrt(2.0), rel=1e-12)
+    first = data.peak.sel(shell=1).values
+    np.testing.assert_allclose(first, 1.0, atol=0.02)  # FCC contact shell at r = d_l
+    assert bool(data.n_packings.values.tolist() == [2, 2])
+
+
+def test_seed_average_of_identical_packings_equals_one_packing():
+    one = packing_dataset(0.85, 0.0, seed=3)
+    r1, g1 = seed_averaged_pair_correlation([one], 2.0, 0.05)
+    r2, g2 = seed_averaged_pair_correlation([one, one.copy()], 2.0, 0.05)
+    np.testing.assert_array_equal(r1, r2)
+    np.testing.assert_allclose(g1, g2, rtol=1e-14)
+    with pytest.raises(ValueError, match="packings"):
+        seed_averaged_pair_correlation([], 2.0, 0.05)
+
+
+def test_shell_peaks_find_the_highest_maximum_in_each_layer():
+    r = np.arange(0.005, 3.0, 0.01)
+    g = (1.0 + 5 * np.exp(-((r - 1.0) / 0.02) ** 2) + 0.8 * np.exp(-((r - 1.73) / 0.05) ** 2)
+         + 1.2 * np.exp(-((r - 2.0) / 0.05) ** 2) + 0.4 * np.exp(-((r - 2.6) / 0.1) ** 2))
+    np.testing.assert_allclose(shell_peaks(r, g), [1.0, 2.0, 2.6], atol=0.01)
+
+
+def test_missing_panel_and_failed_aggregate_still_render(tmp_path):
+    packings = {PANELS[0]: [packing_dataset(*PANELS[0], seed=1)]}
+    data = pair_correlation_panels(PANELS, packings, r_max=2.0, bin_width=0.05)
+    assert np.isnan(data.p.sel(panel=1)).all() and int(data.n_packings[1]) == 0
+    save(figure_2(data), tmp_path / "fig2", PROVENANCE)
+    failed = phi_rcp_dataset(all_failed=True)
+    save(figure_1a(failed, theory_dataset()), tmp_path / "fig1a", PROVENANCE)
+    save(figure_1b(failed, theory_dataset(), valley_verdict(failed)), tmp_path / "fig1b",
+         PROVENANCE)
+
+
+def test_make_figures_from_files(tmp_path, capsys):
+    ds, theory = phi_rcp_dataset(), theory_dataset()
+    ds.to_netcdf(tmp_path / "phi_rcp.nc")
+    theory.to_netcdf(tmp_path / "theory.nc")
+    files = []
+    for seed in (1, 2):
+        path = tmp_path / f"Rr~0.85_Xs~0.05_seed~{seed}.nc"
+        packing_dataset(0.85, 0.05, seed).to_netcdf(path)
+        files.append(path)
+    panels = [{"size_ratio": 0.85, "x_small": 0.05, "packing": [0.85, 0.05]},
+              {"size_ratio": 0.85, "x_small": 0.0, "packing": [1.0, 0.0]}]
+    written = make_figures(tmp_path / "phi_rcp.nc", tmp_path / "theory.nc", files, panels,
+                           tmp_path / "figures", bin_width=0.05)
+    assert {p.name for p in written} == {"fig1a.pdf", "fig1a.png", "fig1b.pdf", "fig1b.png",
+                                         "fig2.pdf", "fig2.png", "valley.csv"}
+    err = capsys.readouterr().err
+    assert "min Delta" in err and "2 packings" in err and "0 packings" in err
