@@ -189,22 +189,32 @@ class Driver:
         fire = replace(self.scene.fire, dt_start=dt_start)
         return replace(self.scene, fire=fire)
 
-    def minimise(self, state: State, force_hint: float | None = None) -> MinimiseResult:
+    def minimise(
+        self, state: State, force_hint: float | None = None, decide: bool = False
+    ) -> MinimiseResult:
         """Minimise ``state`` in place; raise BudgetExceeded past the budget.
 
         ``force_hint``: the expected mean contact force (eps/d_l), which sets the FIRE
-        time step when ``adaptive_dt``; None keeps the scene's dt.
+        time step when ``adaptive_dt``; None keeps the scene's dt. ``decide``: the
+        caller must know jammed from unjammed (bisection, the start), so FIRE is run
+        in chunks of ``max_steps`` until it converges: an unjammed state near phi_J
+        relaxes slowly, and stopping it early would call it jammed.
         """
         s = self.settings
-        left = s.max_force_evaluations - self.force_evaluations
-        if left <= 0:
-            raise BudgetExceeded(f"budget of {s.max_force_evaluations} force evaluations spent")
-        result = minimise(
-            state, self._scene_for(force_hint), max_steps=min(s.max_steps, left),
-            force_tol=s.force_tol, energy_tol=s.energy_tol,
-        )
-        self.force_evaluations += result.force_evaluations
-        self.minimisations += 1
+        while True:
+            left = s.max_force_evaluations - self.force_evaluations
+            if left <= 0:
+                raise BudgetExceeded(
+                    f"budget of {s.max_force_evaluations} force evaluations spent"
+                )
+            result = minimise(
+                state, self._scene_for(force_hint), max_steps=min(s.max_steps, left),
+                force_tol=s.force_tol, energy_tol=s.energy_tol,
+            )
+            self.force_evaluations += result.force_evaluations
+            self.minimisations += 1
+            if result.converged or not decide:
+                break
         if not result.converged:
             self.unconverged += 1
             if self.force_evaluations >= s.max_force_evaluations:
@@ -232,11 +242,12 @@ class Driver:
 
 
 def _trial(
-    driver: Driver, state: State, phi: float, force_hint: float | None = None
+    driver: Driver, state: State, phi: float, force_hint: float | None = None,
+    decide: bool = False,
 ) -> tuple[State, MinimiseResult]:
     trial = state.copy()
     set_phi(trial, phi)
-    return trial, driver.minimise(trial, force_hint)
+    return trial, driver.minimise(trial, force_hint, decide=decide)
 
 
 def bisect(driver: Driver, state: State, start: MinimiseResult, *, first_jam_only=False):
@@ -253,7 +264,7 @@ def bisect(driver: Driver, state: State, start: MinimiseResult, *, first_jam_onl
     dphi = s.dphi_start
     jammed_state, jammed_result, phi_high = None, None, math.nan
     while True:
-        trial, result = _trial(driver, unjammed, phi_low + dphi)
+        trial, result = _trial(driver, unjammed, phi_low + dphi, decide=True)
         if driver.jammed(result):
             jammed_state, jammed_result, phi_high = trial, result, phi_low + dphi
             driver.report("bisect", trial, result)
@@ -348,7 +359,7 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
     driver = Driver(settings, label, progress)
     try:
         set_phi(state, settings.phi_start)
-        start = driver.minimise(state)
+        start = driver.minimise(state, decide=True)
         driver.report("start", state, start, force=True)
         if settings.protocol == "bisect":
             if driver.jammed(start):
@@ -395,7 +406,7 @@ def _jammed_from_start(driver: Driver, state: State, start: MinimiseResult) -> O
     s = driver.settings
     trial, result = state, start
     while driver.jammed(result):
-        trial, result = _trial(driver, trial, trial.phi - s.dphi_start * 5)
+        trial, result = _trial(driver, trial, trial.phi - s.dphi_start * 5, decide=True)
     low, high, jammed_state, jammed = bisect(driver, trial, result)
     return Outcome(0.5 * (low + high), 0.5 * (high - low), jammed_state, jammed)
 
@@ -416,7 +427,7 @@ def uniaxial_to_z(driver: Driver, state: State, start: MinimiseResult) -> Outcom
         # Coarse steps while unjammed (Z ~ 0 there), quasi-static ones once jammed.
         box[2] *= 1.0 - s.strain_step * (1.0 if driver.jammed(result) else 10.0)
         state.set_box(box)
-        result = driver.minimise(state)
+        result = driver.minimise(state, decide=True)  # quasi-static: fully relaxed
         z_now = z_all_particles(state)
         driver.report("uniaxial", state, result)
         if z_now >= s.z_target:
