@@ -291,7 +291,7 @@ def _fit(points: np.ndarray, exponent: float) -> tuple[float, float, float]:
     slope, intercept = coef
     phi_j = -intercept / slope
     if phi.size == 2:
-        return float(phi_j), 0.0, float(slope)
+        return float(phi_j), math.nan, float(slope)  # two points: no error estimate
     residual = y - design @ coef
     sigma2 = float(residual @ residual) / (phi.size - 2)
     cov = sigma2 * np.linalg.inv(design.T @ design)
@@ -301,14 +301,18 @@ def _fit(points: np.ndarray, exponent: float) -> tuple[float, float, float]:
     return float(phi_j), err, float(slope)
 
 
-def decompress_and_fit(driver: Driver, state: State, result: MinimiseResult) -> Outcome:
+def decompress_and_fit(
+    driver: Driver, state: State, result: MinimiseResult, slope_from=None
+) -> Outcome:
     """Decompress a jammed ``state`` to the pressure floor and extrapolate p -> 0.
 
     Each step aims at the next pressure of a geometric ladder (``steps_per_decade``
     per decade) using the local slope of p^(1/alpha) against phi. A step that
     unjams the packing is retried at half the distance from the last jammed state
     (at most 6 times); a step never exceeds ``max_dphi``. The fit uses the points
-    with p <= floor * 10^fit_decades of the one branch followed.
+    with p <= floor * 10^fit_decades of the one branch followed. ``slope_from``: the
+    (phi, p) points of the compression that prepared the state, used only for the
+    first step's slope (a barely jammed state unjams under a blind first step).
     """
     s = driver.settings
     alpha = s.force_exponent
@@ -319,8 +323,9 @@ def decompress_and_fit(driver: Driver, state: State, result: MinimiseResult) -> 
     while current_result.pressure > 1.1 * floor:  # within 10 % of the floor is there
         target = max(current_result.pressure * ratio, floor * 0.999)
         y_now, y_target = current_result.pressure ** (1 / alpha), target ** (1 / alpha)
-        if len(points) >= 2:
-            (phi0, p0), (phi1, p1) = points[-2], points[-1]
+        known = points if len(points) >= 2 else (slope_from or [])
+        if len(known) >= 2:
+            (phi0, p0), (phi1, p1) = known[-2], known[-1]
             slope = (p1 ** (1 / alpha) - p0 ** (1 / alpha)) / (phi1 - phi0)
         else:
             slope = math.nan
@@ -367,10 +372,19 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
             low, high, jammed_state, jammed = bisect(driver, state, start)
             outcome = Outcome(0.5 * (low + high), 0.5 * (high - low), jammed_state, jammed)
         elif settings.protocol == "extrapolate":
+            branch = None
             if driver.jammed(start):
                 prepared, prepared_result = state, start
             elif settings.preparation == "compress":
                 _, _, prepared, prepared_result = bisect(driver, state, start, first_jam_only=True)
+                # The first jammed state may sit below the fit window: compress it on
+                # (small steps, one branch) until the whole window lies below it.
+                top = 3.0 * settings.law_pressure_floor * 10.0**settings.fit_decades
+                branch = [(prepared.phi, prepared_result.pressure)]
+                while prepared_result.pressure < top:
+                    set_phi(prepared, prepared.phi + 2e-4)
+                    prepared_result = driver.minimise(prepared, decide=True)
+                    branch.append((prepared.phi, prepared_result.pressure))
             else:
                 prepared = state
                 set_phi(prepared, max(settings.quench_phi, state.phi))
@@ -380,7 +394,7 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
                 if not driver.jammed(prepared_result):
                     raise _NotJammed(f"quench to phi={settings.quench_phi} did not jam")
             driver.report("prepared", prepared, prepared_result, force=True)
-            outcome = decompress_and_fit(driver, prepared, prepared_result)
+            outcome = decompress_and_fit(driver, prepared, prepared_result, slope_from=branch)
         else:
             outcome = uniaxial_to_z(driver, state, start)
     except BudgetExceeded as exc:
