@@ -79,3 +79,18 @@ def test_theory_rule_writes_dataset_on_fresh_checkout(tmp_path):
         assert bool(ds.phi_rcp.notnull().all()) and bool(ds.delta_fine.notnull().all())
         # Mono columns of the coarse grid are exactly the mono value.
         assert float(abs(ds.delta.sel(Xs=0.0)).max()) < 1e-12
+
+
+def test_schema_protocol_defaults_equal_the_package_defaults():
+    # config.yaml's knobs and loosejam.jamming.ProtocolSettings must not drift apart.
+    from loosejam.jamming import ProtocolSettings
+
+    simulation = validate_config({})["simulation"]
+    defaults = ProtocolSettings()
+    assert simulation["protocol"] == defaults.protocol
+    assert simulation["law"] == defaults.law
+    for key, value in simulation["protocol_settings"].items():
+        assert getattr(defaults, key) == value, key
+    assert load_config(ROOT / "config.yaml")["simulation"]["protocol_settings"].items() <= {
+        k: getattr(defaults, k) for k in simulation["protocol_settings"]
+    }.items()
