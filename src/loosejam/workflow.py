@@ -197,7 +197,6 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
     ds["phi_j_mean"] = ok.mean("seed")
     ds["phi_j_sd"] = ok.std("seed", ddof=1).where(ds.n_ok >= 2)
     ds["phi_j_sem"] = ds.phi_j_sd / np.sqrt(ds.n_ok.where(ds.n_ok >= 2))
-    mono_index = {"Rr": int(np.argmin(np.abs(np.asarray(rr) - 1.0))), "Xs": 0}
     mono_cells = [(a, b) for a, r in enumerate(rr) for b, x in enumerate(xs)
                   if canonical_point(r, x, n) == MONO_POINT]
     if mono_cells:

@@ -75,18 +75,7 @@ def _run_handwritten(state: State, scene: Scene, steps: int) -> int:
     v = np.zeros((state.n, 3))
     f = np.zeros((state.n, 3))
     cache.idx, cache.rows, n_rebuilds, _ = fire_hertz_handwritten(
-        cache.x,
-        cache.d,
-        v,
-        f,
-        cache.xref,
-        cache.dref,
-        cache.perm,
-        cache.start,
-        cache.idx,
-        cache.rows,
-        cache.box,
-        cache.skin,
+        *cache.kernel_arrays(v, f),
         scene.fire.constants(),
         int(steps),
         rebuild_first,

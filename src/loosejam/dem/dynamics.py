@@ -141,18 +141,7 @@ def run_dynamics(state: State, scene: Scene, *, n_steps: int, dt: float) -> Dyna
     f = np.zeros((state.n, 3))
     law = scene.law_record()
     cache.idx, cache.rows, n_rebuilds, _, ekin = dynamics_kernel(
-        cache.x,
-        cache.d,
-        v,
-        f,
-        cache.xref,
-        cache.dref,
-        cache.perm,
-        cache.start,
-        cache.idx,
-        cache.rows,
-        cache.box,
-        cache.skin,
+        *cache.kernel_arrays(v, f),
         law,
         scene.effect_records(),
         float(dt),

@@ -293,18 +293,7 @@ def minimise(
     v = np.zeros((state.n, 3))
     f = np.zeros((state.n, 3))
     out = fire_kernel(
-        cache.x,
-        cache.d,
-        v,
-        f,
-        cache.xref,
-        cache.dref,
-        cache.perm,
-        cache.start,
-        cache.idx,
-        cache.rows,
-        cache.box,
-        cache.skin,
+        *cache.kernel_arrays(v, f),
         law,
         scene.effect_records(minimisation=True),
         scene.fire.constants(),

@@ -335,6 +335,12 @@ class NeighbourCache:
         self.x[:] = self.xref + u
         self.d[:] = diameters[self.perm]
 
+    def kernel_arrays(self, v: np.ndarray, f: np.ndarray) -> tuple:
+        """The leading arguments every step kernel takes, in their order:
+        (x, d, v, f, xref, dref, perm, start, idx, rows, box, skin)."""
+        return (self.x, self.d, v, f, self.xref, self.dref, self.perm, self.start,
+                self.idx, self.rows, self.box, self.skin)
+
     def store(self, positions: np.ndarray) -> None:
         """Write the sorted positions back to a state's array (original order, wrapped)."""
         y = self.x - self.box * np.floor(self.x / self.box)
