@@ -90,7 +90,7 @@ properties:
                       description: FIRE stops at max force < force_tol x mean contact force}
           energy_tol: {type: number, minimum: 0, default: 1.0e-16,
                        description: Energy per particle below which a state is unjammed}
-          pressure_floor: {type: number, exclusiveMinimum: 0, default: 3.0e-7,
+          pressure_floor: {type: number, exclusiveMinimum: 0, default: 1.0e-6,
                            description: "extrapolate: lowest pressure of the decompression"}
           fit_decades: {type: number, exclusiveMinimum: 0, default: 1.0,
                         description: "extrapolate: decades of pressure above the floor fitted"}
