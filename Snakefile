@@ -7,6 +7,7 @@
 #   3. `aggregate`: results/phi_rcp.nc; `theory`: results/theory.nc on the same grid
 #   4. `figures`: Figures 1a, 1b, 2 and the valley verdict (figures/, in the report)
 #   5. rule all
+#   6. `accuracy` (not in all): what accuracy costs, results/accuracy_cost.nc + figure
 # Physics lives in the installed package (src/loosejam); scripts/ only call it.
 
 import os
@@ -16,7 +17,13 @@ import pandas as pd
 from snakemake.utils import Paramspace, min_version, validate
 
 from loosejam.config import schema_path, validate_config
-from loosejam.workflow import canonical_point, jam_points, source_hash, wants_positions
+from loosejam.workflow import (
+    accuracy_jobs,
+    canonical_point,
+    jam_points,
+    source_hash,
+    wants_positions,
+)
 
 min_version("8.0")
 
@@ -26,7 +33,7 @@ configfile: "config.yaml"
 
 # loosejam's check first: one short message naming the key and the allowed range.
 # Then Snakemake's own validate against the same schema, which fills the defaults.
-validate_config(config)
+FILLED = validate_config(config)
 validate(config, str(schema_path()))
 
 SOURCE = source_hash()
@@ -165,3 +172,85 @@ rule figures:
     threads: 1
     script:
         "scripts/figures.py"
+
+
+
+# --------------------------------------------------------------------------------------
+# 6. The accuracy study: snakemake --cores 2 accuracy (README "What accuracy costs").
+# --------------------------------------------------------------------------------------
+ACCURACY = FILLED["accuracy"]
+ACCURACY_METHODS = {m["name"]: m for m in ACCURACY["methods"]}
+ACCURACY_BASE = {"law": FILLED["simulation"]["law"], **FILLED["simulation"]["protocol_settings"]}
+ACCURACY_RUN = "{method}/n~{n}_Rr~{Rr}_Xs~{Xs}_seed~{seed}"
+
+
+wildcard_constraints:
+    method=r"[A-Za-z0-9_-]+",
+    n=r"[0-9]+",
+
+
+rule accuracy:
+    input:
+        f"{OUT}/accuracy_cost.nc",
+        expand(f"{FIGURES}/accuracy_cost.{{ext}}", ext=["pdf", "png"]),
+
+
+rule accuracy_jam:
+    output:
+        f"{OUT}/accuracy/{ACCURACY_RUN}.nc",
+    params:
+        method=lambda wc: ACCURACY_METHODS[wc.method],
+        base=ACCURACY_BASE,
+        job=lambda wc: {"method": wc.method, "n": int(wc.n), "Rr": float(wc.Rr),
+                        "Xs": float(wc.Xs), "seed": int(wc.seed)},
+        source=source_hash(extra=("jamming/accuracy.py",)),
+    log:
+        f"{OUT}/logs/accuracy/{ACCURACY_RUN}.log",
+    benchmark:
+        f"{OUT}/benchmarks/accuracy/{ACCURACY_RUN}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=60,
+    conda:
+        "envs/loosejam.yaml"
+    script:
+        "scripts/accuracy_jam.py"
+
+
+rule accuracy_aggregate:
+    input:
+        [f"{OUT}/accuracy/{j['method']}/n~{j['n']}_Rr~{j['Rr']}_Xs~{j['Xs']}_seed~{j['seed']}.nc"
+         for j in accuracy_jobs(FILLED)],
+    output:
+        f"{OUT}/accuracy_cost.nc",
+    params:
+        config=lambda wildcards: {"simulation": dict(config["simulation"]),
+                                  "theory": dict(config["theory"]),
+                                  "accuracy": dict(config.get("accuracy", {}))},
+    log:
+        f"{OUT}/logs/accuracy_aggregate.log",
+    conda:
+        "envs/loosejam.yaml"
+    threads: 1
+    script:
+        "scripts/accuracy_aggregate.py"
+
+
+rule accuracy_figure:
+    input:
+        f"{OUT}/accuracy_cost.nc",
+    output:
+        pdf=report(f"{FIGURES}/accuracy_cost.pdf", caption="report/accuracy_cost.rst",
+                   category="Accuracy", subcategory="PDF"),
+        png=report(f"{FIGURES}/accuracy_cost.png", caption="report/accuracy_cost.rst",
+                   category="Accuracy", subcategory="Figure"),
+    params:
+        stem=lambda wildcards, output: os.path.splitext(output.pdf)[0],
+    log:
+        f"{OUT}/logs/accuracy_figure.log",
+    conda:
+        "envs/loosejam.yaml"
+    threads: 1
+    script:
+        "scripts/accuracy_figure.py"

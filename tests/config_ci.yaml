@@ -13,3 +13,10 @@ simulation:
     - {size_ratio: 0.85, x_small: 0.1}
 theory:
   fine_grid: {n_size_ratio: 41, n_x_small: 41}
+accuracy:            # snakemake --cores 2 --configfile tests/config_ci.yaml accuracy
+  methods:
+    - {name: extrapolate, protocol: extrapolate, knob: pressure_floor,
+       levels: [1.0e-4, 1.0e-5, 1.0e-6], n_particles: [64, 128], seeds: [1, 2, 3]}
+    - {name: bisect, protocol: bisect, knob: bisect_tol,
+       levels: [2.0e-3, 2.0e-4], n_particles: [64], seeds: [1, 2]}
+  theory_resolutions: [11, 21, 41]

@@ -36,6 +36,21 @@ BAD_CONFIGS = [
     ({"theory": {"closures": {"x": {"kind": "hnc"}}}}, "theory.closures.x.kind", "enum"),
     ({"theory": {"closures": {"x": {"kind": "bmcsl", "n_l": 0}}}}, "theory.closures.x.n_l",
      "exclusiveMinimum"),
+    # the accuracy study: what the schema cannot say is checked by name too
+    ({"accuracy": {"strategy": {"method": "nope"}}}, "accuracy.strategy.method", "not among"),
+    ({"accuracy": {"strategy": {"level": 7}}}, "accuracy.strategy.level", "has 4 levels"),
+    ({"accuracy": {"methods": [{"name": "a", "protocol": "bisect", "knob": "bisect_tolerance",
+                                "levels": [1e-3, 1e-4], "n_particles": [64],
+                                "seeds": [1, 2]}]}},
+     "accuracy.methods.0.knob", "not a protocol setting"),
+    ({"accuracy": {"methods": [{"name": "a", "protocol": "bisect", "knob": "bisect_tol",
+                                "levels": [1e-3, -1.0], "n_particles": [64],
+                                "seeds": [1, 2]}]}},
+     "accuracy.methods.0.levels", "-1.0"),
+    ({"accuracy": {"points": [{"size_ratio": 0.9, "x_small": 0.1},
+                              {"size_ratio": 1.0, "x_small": 0.0}]}},
+     "accuracy.points.0", "mono"),
+    ({"accuracy": {"theory_resolutions": [11, 16]}}, "accuracy.theory_resolutions", "multiple"),
 ]
 
 

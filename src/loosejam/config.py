@@ -89,7 +89,49 @@ def validate_config(config: Mapping[str, Any]) -> dict[str, Any]:
     errors = list(validator_class(schema).iter_errors(filled))
     if errors:
         raise ConfigError(_error_message(errors[0]))
+    _check_accuracy(filled)
     return filled
+
+
+def _check_accuracy(config: Mapping[str, Any]) -> None:
+    """What the schema cannot say about the accuracy section: names, knobs, references."""
+    from .jamming.protocols import ProtocolSettings
+
+    section = config["accuracy"]
+    first = section["points"][0]
+    if not (first["size_ratio"] == 1.0 or first["x_small"] in (0.0, 1.0)):
+        raise ConfigError("config key 'accuracy.points.0': the first point must be the mono "
+                          f"packing (R_r = 1 or X_s = 0 or 1), got {first}")
+    names = [m["name"] for m in section["methods"]]
+    simulation = config["simulation"]
+    base = {"law": simulation["law"], **simulation["protocol_settings"]}
+    for k, method in enumerate(section["methods"]):
+        key = f"accuracy.methods.{k}"
+        if names.count(method["name"]) > 1:
+            raise ConfigError(f"config key '{key}.name': {method['name']!r} is used twice")
+        if method["knob"] not in ProtocolSettings.__dataclass_fields__:
+            raise ConfigError(f"config key '{key}.knob': {method['knob']!r} is not a protocol "
+                              f"setting (one of {sorted(ProtocolSettings.__dataclass_fields__)})")
+        for level in method["levels"]:
+            try:
+                ProtocolSettings.from_mapping({**base, **method["settings"],
+                                               "protocol": method["protocol"],
+                                               method["knob"]: level})
+            except (TypeError, ValueError) as exc:
+                raise ConfigError(f"config key '{key}.levels': {level!r}: {exc}") from None
+    strategy = section["strategy"]
+    if strategy["method"] not in names:
+        raise ConfigError(f"config key 'accuracy.strategy.method': {strategy['method']!r} is "
+                          f"not among the methods {names}")
+    levels = section["methods"][names.index(strategy["method"])]["levels"]
+    if strategy["level"] >= len(levels):
+        raise ConfigError(f"config key 'accuracy.strategy.level': {strategy['level']} but "
+                          f"method {strategy['method']!r} has {len(levels)} levels")
+    resolutions = section["theory_resolutions"]
+    smallest = min(resolutions)
+    if any((n - 1) % (smallest - 1) for n in resolutions):
+        raise ConfigError("config key 'accuracy.theory_resolutions': each n - 1 must be a "
+                          f"multiple of the smallest n - 1, got {resolutions}")
 
 
 def load_config(path: str | Path) -> dict[str, Any]:

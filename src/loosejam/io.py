@@ -93,6 +93,45 @@ VARIABLES: dict[str, dict[str, str]] = {
     "phi_j_sd": {"long_name": "sample standard deviation of phi_J over seeds", "units": "1"},
     "phi_j_sem": {"long_name": "standard error of the mean phi_J", "units": "1"},
     "delta_err": {"long_name": "standard error of Delta (independent samples)", "units": "1"},
+    # the accuracy study (results/accuracy_cost.nc; loosejam.workflow.aggregate_accuracy)
+    "method_name": {"long_name": "accuracy-study method (a protocol and its precision knob)",
+               "units": "1"},
+    "level": {"long_name": "precision level of the method's knob, loosest first", "units": "1"},
+    "n_particles": {"long_name": "number of spheres N per packing", "units": "1"},
+    "point": {"long_name": "composition index (0 = mono packing)", "units": "1"},
+    "point_size_ratio": {"long_name": "size ratio R_r of the point", "units": "1"},
+    "point_x_small": {"long_name": "mole fraction X_s of the point", "units": "1"},
+    "knob": {"long_name": "protocol setting varied by the method", "units": "1"},
+    "knob_value": {"long_name": "value of the knob at the level (NaN: no such level)",
+                   "units": "1"},
+    "protocol_error": {"long_name": "phi_J minus phi_J at the method's reference level, "
+                       "same start", "units": "1"},
+    "protocol_error_abs_mean": {"long_name": "mean |protocol error| over points and seeds",
+                                "units": "1"},
+    "protocol_error_abs_sem": {"long_name": "standard error of the mean |protocol error|",
+                               "units": "1"},
+    "cpu_seconds_mean": {"long_name": "mean CPU time per sample (one thread)", "units": "s"},
+    "cpu_seconds_sem": {"long_name": "standard error of the mean CPU time per sample",
+                        "units": "s"},
+    "phi_j_sd_err": {"long_name": "standard error of the sample s.d., sd/sqrt(2(n-1))",
+                     "units": "1"},
+    "delta_err_paired": {"long_name": "standard error of Delta from per-seed differences "
+                         "(same seed, same random start)", "units": "1"},
+    "delta_sd_per_seed": {"long_name": "per-seed s.d. of Delta, sqrt(w_b^2 + w_m^2)/phi_m",
+                          "units": "1"},
+    "omega": {"long_name": "exponent Omega of the scatter fit w = A N^-Omega", "units": "1"},
+    "omega_err": {"long_name": "standard error of Omega", "units": "1"},
+    "scatter_prefactor": {"long_name": "prefactor A of the scatter fit w = A N^-Omega",
+                          "units": "1"},
+    "seeds_for_3_sigma": {"long_name": "seeds per point that make |Delta| = 1.7e-3 a "
+                          "3-sigma result (-1: no scatter)", "units": "1"},
+    "cpu_hours_for_3_sigma": {"long_name": "CPU hours of those seeds for the mono and the "
+                              "binary point", "units": "h"},
+    "theory_resolution": {"long_name": "n of the n x n theory grid", "units": "1"},
+    "theory_contour_error": {"long_name": "largest error in X_s of the interpolated "
+                             "Delta = 0 line (fitted closure)", "units": "1"},
+    "theory_solve_seconds": {"long_name": "wall time of one theory solve on the grid",
+                             "units": "s"},
 }
 
 

@@ -90,22 +90,27 @@ def wants_positions(config: Mapping[str, Any], size_ratio: float, x_small: float
 
 #: Sources in dem/, analysis/ and jamming/ that cannot change a packing's file.
 NOT_IN_SOURCE_HASH = frozenset(
-    {"bench.py", "handwritten.py", "valley.py", "pair_correlation.py", "lattices.py"}
+    {"bench.py", "handwritten.py", "valley.py", "pair_correlation.py", "lattices.py",
+     "accuracy.py"}
 )
 
 
-def source_hash() -> str:
+def source_hash(extra: tuple[str, ...] = ()) -> str:
     """SHA-256 of the package sources that decide a packing (dem, analysis, jamming).
 
     Snakemake does not see src/: the jam rule carries this hash in its params so that
     a kernel change reruns the jobs it affects. Benchmarks and the figure-only
     analysis modules (``NOT_IN_SOURCE_HASH``) are left out, so editing them does not
-    rerun hundreds of packings.
+    rerun hundreds of packings. ``extra``: package-relative files hashed as well (the
+    accuracy study's job adds ``jamming/accuracy.py``).
     """
     import hashlib
 
     root = Path(__file__).parent
     digest = hashlib.sha256()
+    for name in extra:
+        digest.update(name.encode())
+        digest.update((root / name).read_bytes())
     for folder in ("dem", "analysis", "jamming"):
         for path in sorted((root / folder).rglob("*.py")):
             if path.name in NOT_IN_SOURCE_HASH:
@@ -227,3 +232,113 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
     print(f"aggregate: {status.size} packings on the grid, {not_ok} not ok {counts}",
           file=sys.stderr)
     return write_dataset(ds, path)
+
+
+# --------------------------------------------------------------------------------------
+# The accuracy study (snakemake accuracy): design, one job, the aggregate.
+# --------------------------------------------------------------------------------------
+
+def accuracy_jobs(config: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """One job per (method, N, point, seed) of the validated config's accuracy section."""
+    section = config["accuracy"]
+    return [{"method": m["name"], "n": int(n), "Rr": float(p["size_ratio"]),
+             "Xs": float(p["x_small"]), "seed": int(seed)}
+            for m in section["methods"] for n in m["n_particles"]
+            for p in section["points"] for seed in m["seeds"]]
+
+
+def run_accuracy_job(method: Mapping[str, Any], base: Mapping[str, Any],
+                     job: Mapping[str, Any], path: str | Path) -> Path:
+    """One job of the accuracy study: every level of ``method`` from one start -> ``path``.
+
+    ``method``: one validated entry of accuracy.methods; ``base``: ProtocolSettings
+    fields under it (the simulation's law and protocol_settings); ``job``: one entry of
+    ``accuracy_jobs``. Only these reach the job, so editing the grid reruns nothing here.
+    """
+    from .jamming.accuracy import accuracy_runs
+
+    ds = accuracy_runs(method, base, int(job["n"]), float(job["Rr"]), float(job["Xs"]),
+                       int(job["seed"]))
+    ds.attrs.update(provenance_attrs("loosejam: one start of the accuracy study"))
+    out = write_dataset(ds, path)
+    print(f"[accuracy] {dict(job)}: phi_j={ds.phi_j.values} cpu={ds.cpu_seconds.values} "
+          f"status={ds.status.values}", file=sys.stderr)
+    return out
+
+
+def aggregate_accuracy(config: Mapping[str, Any], files: list[str | Path],
+                       path: str | Path) -> Path:
+    """results/accuracy_cost.nc: every run on (method_name, level, n_particles, point, seed).
+
+    Adds the statistics of ``loosejam.analysis.accuracy`` and the theory's contour
+    cost (``loosejam.theory.contour``, fitted closure) and prints the summary lines
+    the README quotes. Raises ConfigError for an invalid config, KeyError for a file
+    of a method or point not in the config.
+    """
+    import numpy as np
+    import xarray as xr
+
+    from .analysis.accuracy import accuracy_statistics, accuracy_summary
+    from .theory.contour import contour_cost
+
+    config = validate_config(config)
+    section = config["accuracy"]
+    methods = [m["name"] for m in section["methods"]]
+    points = [(float(p["size_ratio"]), float(p["x_small"])) for p in section["points"]]
+    n_values = sorted({int(n) for m in section["methods"] for n in m["n_particles"]})
+    seeds = sorted({int(s) for m in section["methods"] for s in m["seeds"]})
+    n_levels = max(len(m["levels"]) for m in section["methods"])
+    shape = (len(methods), n_levels, len(n_values), len(points), len(seeds))
+    names = ("phi_j", "phi_j_err", "cpu_seconds", "force_evaluations")
+    data = {name: np.full(shape, np.nan) for name in names}
+    status = np.full(shape, AGGREGATE_STATUS["missing"], dtype=np.int8)
+    knob_value = np.full((len(methods), n_levels), np.nan)
+    for a, method in enumerate(section["methods"]):
+        knob_value[a, :len(method["levels"])] = method["levels"]
+    expected = sum(len(m["levels"]) * len(m["n_particles"]) * len(points) * len(m["seeds"])
+                   for m in section["methods"])
+    loaded = 0
+    for file in files:
+        with xr.open_dataset(file) as ds:
+            loaded += ds.sizes["level"]
+            at = ds.attrs
+            index = (methods.index(at["method"]), slice(0, ds.sizes["level"]),
+                     n_values.index(int(at["n_particles"])),
+                     points.index((float(at["size_ratio"]), float(at["x_small"]))),
+                     seeds.index(int(at["seed"])))
+            for name in names:
+                data[name][index] = ds[name].values
+            status[index] = ds.status.values
+    dims = ("method_name", "level", "n_particles", "point", "seed")
+    runs = xr.Dataset(
+        {name: (dims, values) for name, values in data.items()},
+        coords={"method_name": methods, "level": np.arange(n_levels), "n_particles": n_values,
+                "point": np.arange(len(points)), "seed": seeds},
+    )
+    runs["status"] = (dims, status)
+    runs["status"].attrs.update({
+        "flag_values": np.array(list(AGGREGATE_STATUS.values()), dtype=np.int8),
+        "flag_meanings": " ".join(k.replace(" ", "_") for k in AGGREGATE_STATUS),
+    })
+    runs["knob_value"] = (("method_name", "level"), knob_value)
+    knobs = np.array([m["knob"] for m in section["methods"]], dtype=object)
+    runs["knob"] = (("method_name",), knobs)
+    runs["point_size_ratio"] = (("point",), [p[0] for p in points])
+    runs["point_x_small"] = (("point",), [p[1] for p in points])
+    strategy = section["strategy"]
+    stats = accuracy_statistics(runs, strategy["method"], strategy["level"])
+
+    theory = config["theory"]
+    fitted = closures_from_config(theory)["fitted"]
+    fine = theory["fine_grid"]
+    cost = contour_cost(fitted, section["theory_resolutions"], fine["size_ratio_min"],
+                        fine["x_small_min"], theory["z_target"], theory["phi_cp"])
+    stats = stats.assign_coords(theory_resolution=section["theory_resolutions"])
+    stats["theory_contour_error"] = (("theory_resolution",), cost["max_error"])
+    stats["theory_solve_seconds"] = (("theory_resolution",), cost["solve_seconds"])
+    stats.attrs.update(provenance_attrs("loosejam: what accuracy costs (phi_J, Delta)", config))
+    missing = expected - loaded
+    for line in accuracy_summary(stats):
+        print(line, file=sys.stderr)
+    print(f"accuracy: {len(files)} starts, {missing} runs missing", file=sys.stderr)
+    return write_dataset(stats, path)

@@ -71,3 +71,12 @@ def make_figures(
               f"{int(data.n_packings[k])} packings, peaks at r/d_l = {peaks}", file=sys.stderr)
     written += save(figure_2(data), out / "fig2", provenance)
     return written
+
+
+def make_accuracy_figure(accuracy_path: str | Path, stem: str | Path) -> list[Path]:
+    """Write ``stem``.pdf/.png: the accuracy-cost figure of results/accuracy_cost.nc."""
+    from .accuracy import figure_accuracy_cost
+
+    with xr.open_dataset(accuracy_path) as f:
+        stats = f.load()
+    return save(figure_accuracy_cost(stats), stem, provenance_from_attrs(stats.attrs))

@@ -250,12 +250,16 @@ def _trial(
     return trial, driver.minimise(trial, force_hint, decide=decide)
 
 
-def bisect(driver: Driver, state: State, start: MinimiseResult, *, first_jam_only=False):
+def bisect(driver: Driver, state: State, start: MinimiseResult, *, first_jam_only=False,
+           on_bracket=None):
     """O'Hern bisection on phi, restarting from the last unjammed state.
 
     Returns (phi_low, phi_high, jammed_state, jammed_result): the last unjammed and
     the last jammed fraction (phi_high - phi_low < bisect_tol unless
-    ``first_jam_only``, which stops at the first jammed trial).
+    ``first_jam_only``, which stops at the first jammed trial). ``on_bracket``, if
+    given, is called as ``on_bracket(phi_low, phi_high, force_evaluations)`` after
+    every trial once a bracket exists: a bisection to a looser tolerance is exactly
+    this one stopped earlier, so one run measures every tolerance (accuracy study).
     """
     s = driver.settings
     if driver.jammed(start):
@@ -274,6 +278,8 @@ def bisect(driver: Driver, state: State, start: MinimiseResult, *, first_jam_onl
             unjammed, phi_low = trial, phi_low + dphi
             driver.report("compress", trial, result)
         if jammed_state is not None:
+            if on_bracket is not None:
+                on_bracket(phi_low, phi_high, driver.force_evaluations)
             # Bracket [phi_low, phi_high]: the next trial is its midpoint.
             if phi_high - phi_low <= s.bisect_tol:
                 return phi_low, phi_high, jammed_state, jammed_result
@@ -354,8 +360,10 @@ def decompress_and_fit(
 
 
 def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
-                 progress=sys.stderr) -> tuple[Outcome, Driver]:
+                 progress=sys.stderr, on_bracket=None) -> tuple[Outcome, Driver]:
     """Run ``settings.protocol`` on the random start ``state`` (modified in place).
+
+    ``on_bracket``: passed to ``bisect`` for the bisect protocol (ignored otherwise).
 
     Returns the Outcome and the Driver (which counts force evaluations). Never raises
     for a packing that does not converge: the Outcome then has status
@@ -369,7 +377,8 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
         if settings.protocol == "bisect":
             if driver.jammed(start):
                 return _jammed_from_start(driver, state, start), driver
-            low, high, jammed_state, jammed = bisect(driver, state, start)
+            low, high, jammed_state, jammed = bisect(driver, state, start,
+                                                     on_bracket=on_bracket)
             outcome = Outcome(0.5 * (low + high), 0.5 * (high - low), jammed_state, jammed)
         elif settings.protocol == "extrapolate":
             branch = None

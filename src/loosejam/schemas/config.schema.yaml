@@ -183,3 +183,86 @@ properties:
                            default: 0.5, description: Smallest R_r of the fine grid}
           x_small_min: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
                         default: 1.0e-4, description: Smallest non-zero X_s of the fine grid}
+  accuracy:
+    description: >
+      The accuracy study (snakemake --cores 2 accuracy; README "What accuracy costs"):
+      each method runs from the same random starts at every precision level, for
+      every N and seed, at the mono point and the binary points; results in
+      <output_dir>/accuracy_cost.nc and <figures_dir>/accuracy_cost.pdf/.png.
+      Protocol settings not named by a method come from 'simulation'.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      points:
+        description: >
+          Compositions studied, the mono packing first (R_r = 1 or X_s = 0), then the
+          binary points whose Delta is measured (default: one inside the claimed valley).
+        type: array
+        minItems: 2
+        items:
+          type: object
+          additionalProperties: false
+          required: [size_ratio, x_small]
+          properties:
+            size_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
+            x_small: {type: number, minimum: 0, maximum: 1}
+        default:
+          - {size_ratio: 1.0, x_small: 0.0}
+          - {size_ratio: 0.9, x_small: 0.1}
+      methods:
+        description: >
+          Protocols with one precision knob each (a ProtocolSettings field) and its
+          levels, loosest first: the last level is the method's reference. 'settings'
+          overrides other protocol settings for this method only. n_particles and
+          seeds: the design of this method (bisection is too dear at large N).
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, protocol, knob, levels, n_particles, seeds]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_-]+$",
+                   description: "Label of the method (a file-name-safe word)"}
+            protocol: {type: string, enum: [extrapolate, bisect, paper]}
+            knob: {type: string, description: "The ProtocolSettings field varied"}
+            levels: {type: array, minItems: 2, items: {type: number},
+                     description: "Values of the knob, loosest first; the last is the reference"}
+            settings: {type: object, default: {},
+                       description: "Other ProtocolSettings fields for this method"}
+            n_particles: {type: array, minItems: 1, uniqueItems: true,
+                          items: {type: integer, minimum: 2}}
+            seeds: {type: array, minItems: 2, uniqueItems: true,
+                    items: {type: integer, minimum: 0}}
+        default:
+          - name: extrapolate
+            protocol: extrapolate
+            knob: pressure_floor
+            levels: [1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
+            n_particles: [500, 1000, 2000, 5000]
+            seeds: [1, 2, 3, 4]
+          - name: bisect
+            protocol: bisect
+            knob: bisect_tol
+            levels: [2.0e-3, 2.0e-4, 2.0e-5]
+            n_particles: [500]
+            seeds: [1, 2, 3, 4]
+      strategy:
+        description: >
+          The method and level (index into its levels) whose scatter and cost decide
+          "more seeds or larger N" (the pipeline's default protocol and precision).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          method: {type: string, default: extrapolate}
+          level: {type: integer, minimum: 0, default: 2}
+      theory_resolutions:
+        description: >
+          n of the n x n theory grids whose Delta = 0 line is compared with the exact
+          one (each n - 1 a multiple of the smallest's).
+        type: array
+        minItems: 2
+        items: {type: integer, minimum: 3}
+        default: [11, 21, 41, 81, 161, 321]
