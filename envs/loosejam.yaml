@@ -22,5 +22,6 @@ dependencies:
   - pytest>=7.4
   - hypothesis>=6.90
   - ruff>=0.4
+  - snakemake-executor-plugin-slurm>=2.8
   - pip:
       - -e ..

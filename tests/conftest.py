@@ -1,9 +1,16 @@
 """Test-wide settings: numba's cache lives in the workflow's git-ignored folder and
-numba stays single-threaded (the machine has 2 cores; tests must not oversubscribe)."""
+numba stays single-threaded (the machine has 2 cores; tests must not oversubscribe).
+One session fixture: the reduced workflow run locally (pipeline and SLURM tests)."""
 
 import hashlib
 import os
+from dataclasses import dataclass
 from pathlib import Path
+
+import pytest
+import xarray as xr
+
+from .workflow_copy import CI, snakemake, workflow_copy
 
 ROOT = Path(__file__).resolve().parents[1]
 # Keyed by the source hash: numba checks only each kernel's own file for staleness.
@@ -12,3 +19,21 @@ for _path in sorted((ROOT / "src" / "loosejam").rglob("*.py")):
     _digest.update(_path.read_bytes())
 os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache" / _digest.hexdigest()[:16]))
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+
+@dataclass(frozen=True)
+class LocalRun:
+    """The reduced workflow (tests/config_ci.yaml), run locally once per session."""
+
+    workdir: Path          # a copy of the repository that later tests may edit and rerun
+    phi_j: xr.DataArray    # results_ci/phi_rcp.nc's phi_j(Rr, Xs, seed) right after the run
+
+
+@pytest.fixture(scope="session")
+def ci_local_run(tmp_path_factory) -> LocalRun:
+    """The local run that the pipeline tests use and the SLURM run is compared with."""
+    workdir = workflow_copy(tmp_path_factory.mktemp("workflow"))
+    done = snakemake(workdir, "--cores", "2", *CI)
+    assert done.returncode == 0, done.stderr[-3000:]
+    with xr.open_dataset(workdir / "results_ci" / "phi_rcp.nc") as ds:
+        return LocalRun(workdir, ds.phi_j.load())

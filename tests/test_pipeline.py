@@ -1,8 +1,8 @@
 """The reduced workflow end to end (tests/config_ci.yaml), and its use cases.
 
-The module fixture runs ``snakemake --cores 2 --configfile tests/config_ci.yaml`` once
-in a copy of the repository; the tests check the dataset it produced and what a
-config edit, a kill or a non-converging packing do to the next run.
+The session fixture ``ci_local_run`` (conftest) runs ``snakemake --cores 2 --configfile
+tests/config_ci.yaml`` once in a copy of the repository; the tests check the dataset it
+produced and what a config edit, a kill or a non-converging packing do to the next run.
 """
 
 from __future__ import annotations
@@ -19,17 +19,12 @@ import pytest
 import xarray as xr
 import yaml
 
-from .workflow_copy import ROOT, snakemake, workflow_copy
-
-CI = ["--configfile", "tests/config_ci.yaml"]
+from .workflow_copy import ROOT, job_counts, snakemake, workflow_copy
 
 
 @pytest.fixture(scope="module")
-def ci_run(tmp_path_factory):
-    workdir = workflow_copy(tmp_path_factory.mktemp("workflow"))
-    done = snakemake(workdir, "--cores", "2", *CI)
-    assert done.returncode == 0, done.stderr[-3000:]
-    return workdir
+def ci_run(ci_local_run):
+    return ci_local_run.workdir  # the session's local run (conftest), shared with SLURM
 
 
 def _ci_config() -> dict:
@@ -85,25 +80,11 @@ def _write_config(workdir: Path, name: str, **changes) -> list[str]:
     return ["--configfile", f"tests/{name}"]
 
 
-def _planned_jobs(dry_run_stdout: str) -> dict[str, int]:
-    jobs, started = {}, False
-    for line in dry_run_stdout.splitlines():
-        parts = line.split()
-        if parts[:2] == ["job", "count"]:
-            started = True
-            continue
-        if started and len(parts) == 2 and parts[1].isdigit():
-            if parts[0] == "total":
-                break
-            jobs[parts[0]] = int(parts[1])
-    return jobs
-
-
 def test_adding_an_x_small_value_plans_only_the_new_jobs(ci_run):
     config = _write_config(ci_run, "more.yaml", grid={"x_small": [0.0, 0.1, 0.3, 0.5]})
     done = snakemake(ci_run, "--cores", "2", "-n", *config)
     assert done.returncode == 0, done.stderr
-    planned = _planned_jobs(done.stdout + done.stderr)
+    planned = job_counts(done.stdout + done.stderr)
     assert planned.get("jam") == 2  # (0.85, 0.3) for two seeds; (1, 0.3) is mono
     assert set(planned) <= {"jam", "aggregate", "theory", "figures", "all"}
     assert "Rr~0.85_Xs~0.3_seed~1" in done.stdout + done.stderr
@@ -169,4 +150,4 @@ def test_lint_is_clean_and_full_grid_dry_runs(tmp_path):
     done = snakemake(workdir, "-n", "--cores", "2", timeout=120)
     assert done.returncode == 0, done.stderr
     # 6 x 10 grid, 5 seeds: 41 distinct compositions (mono once) x 5 = 205 jam jobs.
-    assert _planned_jobs(done.stdout + done.stderr)["jam"] == 205
+    assert job_counts(done.stdout + done.stderr)["jam"] == 205

@@ -1,26 +1,32 @@
 # SLURM profile: snakemake --workflow-profile profiles/slurm
-# Needs the executor plugin: pip install snakemake-executor-plugin-slurm
+# Needs the official executor plugin, snakemake-executor-plugin-slurm (in the `test`
+# extra: pip install -e '.[test]'). Tested against a single-node Slurm 22.05 by
+# tests/slurm/test_slurm.py; the README's "SLURM" paragraph says how the sizes were found.
 # SITE VALUES: the two lines marked SITE are yours to fill in; nothing else is site-specific.
-executor: slurm
-jobs: 50                  # submissions in flight at once
-latency-wait: 60          # shared file systems are slow to show new files
-keep-going: true
-rerun-incomplete: true
-default-resources:
+executor: slurm          # submit every job with sbatch, poll its state with sacct
+jobs: 50                 # submissions queued or running at once
+latency-wait: 60         # seconds to wait for an output: shared file systems show new files late
+keep-going: true         # a failed job does not stop the independent ones
+rerun-incomplete: true   # after a kill, redo only the jobs that were cut off
+# With a remote executor, cores caps the CPUs of one group job: the 20 jam jobs of a
+# submission run one after another on one CPU instead of asking for 20 CPUs at once.
+cores: 1
+default-resources:               # every rule's, unless set-resources says otherwise
   slurm_account: "CHANGE_ME"     # SITE: your account (sacctmgr show assoc user=$USER)
-  slurm_partition: "CHANGE_ME"   # SITE: a partition for short serial jobs
-  runtime: 15                    # minutes
-  mem_mb: 1000
-  cpus_per_task: 1
-set-resources:
-  jam:                     # one N = 5000 packing: ~1.5 CPU minutes measured; N = 20 000: ~8
-    runtime: 20
-    mem_mb: 1000
-  aggregate:
-    runtime: 10
-    mem_mb: 2000
-# Many short jam jobs go out as one submission each of 20 jobs, run one after another.
-groups:
-  jam: jam_batch
-group-components:
-  jam_batch: 20
+  slurm_partition: "CHANGE_ME"   # SITE: a partition for serial jobs of up to ~2 h
+  runtime: 15                    # minutes; theory and figures take well under one
+  mem_mb: 1000                   # MB; ample for theory and figures
+  cpus_per_task: 1               # every rule is single-threaded (threads: 1)
+set-resources:           # per rule, sized from the benchmark files (README, "SLURM")
+  jam:                   # one packing. N = 5000: 40-95 CPU s, 60-125 s wall, 257 MB peak
+    runtime: 5           # minutes: 2.4x the slowest packing measured; scale with N
+    mem_mb: 1000         # 4x the measured peak
+  aggregate:             # reads every packing once (205 files at the default grid)
+    runtime: 10          # minutes
+    mem_mb: 2000         # MB; it opens every packing, Figure 2's with positions
+# Group jam jobs: 20 per submission (a group job's runtime is the sum, 20 x 5 min),
+# so ~11 submissions of ~30 min replace 205 queue waits for jobs of 1.5 min.
+groups:                  # rule: group
+  jam: jam_batch         # every jam job joins the group jam_batch
+group-components:        # group: how many of its jobs go in one submission
+  jam_batch: 20          # jam jobs (independent DAG components) per submission
