@@ -151,7 +151,7 @@ def runs(cluster, ci_local_run, tmp_path_factory) -> Runs:
     fault = _run_on_slurm(workdir, *one_by_one, *FAULT)
     after_fault = _finished(_outputs(workdir))
     # A killed run leaves the lock behind (spec pitfall); unlocking is harmless here.
-    unlock = snakemake(workdir, "--unlock", *CI, timeout=120)
+    unlock = snakemake(workdir, "--unlock", *CI)
     assert unlock.returncode == 0, unlock.stderr[-3000:]
     return Runs(workdir, fault, after_fault, _run_on_slurm(workdir, *grouped))
 
