@@ -18,6 +18,7 @@ dependencies:
   - pandas>=2.1
   - pyyaml>=6.0
   - jsonschema>=4.17
+  - pygments>=2.15
   # test extra
   - pytest>=7.4
   - hypothesis>=6.90
