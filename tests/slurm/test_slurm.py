@@ -13,6 +13,7 @@ reason; with LOOSEJAM_REQUIRE_SLURM=1 (set by .ci/run) they fail instead.
 
 from __future__ import annotations
 
+import fcntl
 import os
 import re
 import subprocess
@@ -46,20 +47,25 @@ def _cluster(command: str) -> subprocess.CompletedProcess:
 def cluster() -> dict[str, str]:
     """A running single-node cluster, its SLURM_CONF, account and partition; stopped
     afterwards, whatever the tests did."""
-    try:
-        up = _cluster("up")
-        if up.returncode == 77 and os.environ.get("LOOSEJAM_REQUIRE_SLURM") != "1":
-            pytest.skip(f"no Slurm on this platform: {up.stderr.strip()}")
-        assert up.returncode == 0, up.stdout + up.stderr
-        site = dict(line.split("=", 1) for line in _cluster("env").stdout.split())
-        with pytest.MonkeyPatch.context() as env:
-            env.setenv("SLURM_CONF", site["SLURM_CONF"])
-            yield site
-    finally:
-        down = _cluster("down")
-        assert down.returncode == 0, down.stdout + down.stderr
-        status = _cluster("status")
-        assert "running" not in status.stdout, status.stdout
+    # One test session at a time owns the cluster (fixed ports, one state folder):
+    # another session's teardown would stop it under this one's runs.
+    with open(os.environ.get("LOOSEJAM_SLURM_DIR", "/tmp/loosejam-slurm") + ".lock",
+              "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            up = _cluster("up")
+            if up.returncode == 77 and os.environ.get("LOOSEJAM_REQUIRE_SLURM") != "1":
+                pytest.skip(f"no Slurm on this platform: {up.stderr.strip()}")
+            assert up.returncode == 0, up.stdout + up.stderr
+            site = dict(line.split("=", 1) for line in _cluster("env").stdout.split())
+            with pytest.MonkeyPatch.context() as env:
+                env.setenv("SLURM_CONF", site["SLURM_CONF"])
+                yield site
+        finally:
+            down = _cluster("down")
+            assert down.returncode == 0, down.stdout + down.stderr
+            status = _cluster("status")
+            assert "running" not in status.stdout, status.stdout
 
 
 def _site_profile(workdir: Path, site: dict[str, str], name: str, grouped: bool) -> list[str]:
