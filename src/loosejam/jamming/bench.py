@@ -14,7 +14,8 @@ Studies (each prints one line per packing and name=value summary lines):
 * ``cost``: the default protocol at ``--n`` (5000): ``median_cpu_seconds=<value>`` last.
 * ``physics``: mono and the 50:50 R_r = 1/1.4 mixture: mean phi_J, backbone Z, Q6.
 
-Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs").
+Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs"),
+``--jobs`` (compare: packings in parallel processes; same table as serial).
 All CPU times are of one thread (``time.process_time``).
 """
 
@@ -23,6 +24,8 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -43,6 +46,8 @@ PROTOCOL_VARIANTS = {
     "extrapolate/compress": {"protocol": "extrapolate", "preparation": "compress"},
     "paper": {"protocol": "paper"},
 }
+# most expensive first (measured, README table), so that a --jobs pool drains evenly
+COST_ORDER = ("bisect", "paper", "extrapolate/compress", "extrapolate/quench")
 
 
 def _points(text: str) -> list[tuple[float, float]]:
@@ -56,18 +61,41 @@ def _points(text: str) -> list[tuple[float, float]]:
     return out
 
 
-def _run(point, seed, n, values):
-    result = jam_packing(point[0], point[1], seed, n, ProtocolSettings(**values), progress=None)
+@dataclass(frozen=True)
+class Sample:
+    """What a study keeps of one packing (small and picklable, for ``--jobs``)."""
+
+    phi_j: float
+    force_evaluations: int
+    cpu_seconds: float
+    line: str
+
+
+def _line(point, seed, values, result) -> str:
     o = result.outcome
-    print(
+    return (
         f"Rr={point[0]:.4f} Xs={point[1]:.4f} seed={seed} {values or 'default'}: "
         f"status={o.status} phi_j={o.phi_j:.7f} err={o.phi_j_err:.1e} "
         f"z_backbone={result.observables.z_backbone:.4f} q6={result.observables.q6:.4f} "
         f"crystal={result.observables.crystal_fraction:.3f} evals={result.force_evaluations} "
-        f"cpu={result.cpu_seconds:.1f}",
-        flush=True,
+        f"cpu={result.cpu_seconds:.1f}"
     )
+
+
+def _jam(point, seed, n, values):
+    return jam_packing(point[0], point[1], seed, n, ProtocolSettings(**values), progress=None)
+
+
+def _run(point, seed, n, values):
+    result = _jam(point, seed, n, values)
+    print(_line(point, seed, values, result), flush=True)
     return result
+
+
+def _sample(point, seed, n, values) -> Sample:
+    result = _jam(point, seed, n, values)
+    return Sample(result.outcome.phi_j, result.force_evaluations, result.cpu_seconds,
+                  _line(point, seed, values, result))
 
 
 def precision(points, seeds, n) -> None:
@@ -86,22 +114,37 @@ def precision(points, seeds, n) -> None:
     print(f"max_abs_change={worst:.2e}")
 
 
-def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS)) -> None:
+def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1) -> None:
     """Protocols from the same starts: phi_J, offsets to the reference, cost.
 
     The reference is ``bisect`` when it is among ``protocols``, else the default
-    (``extrapolate/quench``), which is then added.
+    (``extrapolate/quench``), which is then added. ``jobs`` > 1 runs the packings in
+    that many processes (the most expensive protocols first); each packing is the same
+    computation as in a serial run and its CPU seconds are its own process's, so the
+    table does not depend on ``jobs``. Packing lines come in completion order.
     """
     reference = "bisect" if "bisect" in protocols else "extrapolate/quench"
     protocols = [reference, *[p for p in protocols if p != reference]]
     print(f"reference={reference}")
+    by_cost = [p for p in COST_ORDER if p in protocols]
+    tasks = [(point, name, s) for name in by_cost for point in points for s in seeds]
+    samples = {}
+    if jobs <= 1:
+        for point, name, s in tasks:
+            samples[point, name, s] = _sample(point, s, n, PROTOCOL_VARIANTS[name])
+            print(samples[point, name, s].line, flush=True)
+    else:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            futures = {pool.submit(_sample, point, s, n, PROTOCOL_VARIANTS[name]): (point, name, s)
+                       for point, name, s in tasks}
+            for future in as_completed(futures):
+                samples[futures[future]] = future.result()
+                print(samples[futures[future]].line, flush=True)
     for point in points:
-        table = {}
+        ref = np.array([samples[point, reference, s].phi_j for s in seeds])
         for name in protocols:
-            table[name] = [_run(point, s, n, PROTOCOL_VARIANTS[name]) for s in seeds]
-        ref = np.array([r.outcome.phi_j for r in table[reference]])
-        for name, results in table.items():
-            phi = np.array([r.outcome.phi_j for r in results])
+            results = [samples[point, name, s] for s in seeds]
+            phi = np.array([r.phi_j for r in results])
             offset = phi - ref
             print(
                 f"protocol={name} Rr={point[0]} Xs={point[1]} n={n}: "
@@ -146,6 +189,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--points", default="mono,0.9:0.1")
     parser.add_argument("--protocols", default=",".join(PROTOCOL_VARIANTS),
                         help=f"compare: comma list of {sorted(PROTOCOL_VARIANTS)}")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="compare: packings run in this many processes (default 1)")
     args = parser.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",")]
     print(f"study={args.study} n={args.n} seeds={seeds}", file=sys.stderr)
@@ -153,7 +198,9 @@ def main(argv: list[str] | None = None) -> None:
         unknown = set(args.protocols.split(",")) - set(PROTOCOL_VARIANTS)
         if unknown:
             parser.error(f"--protocols: unknown {sorted(unknown)}")
-        compare(_points(args.points), seeds, args.n, tuple(args.protocols.split(",")))
+        if args.jobs < 1:
+            parser.error(f"--jobs must be >= 1, got {args.jobs}")
+        compare(_points(args.points), seeds, args.n, tuple(args.protocols.split(",")), args.jobs)
         return
     STUDIES[args.study](_points(args.points), seeds, args.n)
 

@@ -1,0 +1,31 @@
+"""The protocol benchmark's table does not depend on how many processes ran it."""
+
+import re
+
+import pytest
+
+from loosejam.jamming import bench
+
+
+def _table(capsys, jobs):
+    bench.compare([(1.0, 0.0), (0.9, 0.5)], [1, 2], 32,
+                  ("extrapolate/quench", "extrapolate/compress"), jobs=jobs)
+    out = capsys.readouterr().out
+    phis = sorted(re.findall(r"(Rr=\S+ Xs=\S+ seed=\d+ .*?): status=ok phi_j=(\S+)", out))
+    summary = [re.sub(r" cpu_median=\S+", "", line)
+               for line in out.splitlines() if line.startswith("protocol=")]
+    return phis, summary
+
+
+def test_compare_parallel_equals_serial(capsys):
+    serial = _table(capsys, 1)
+    parallel = _table(capsys, 2)
+    assert len(serial[0]) == 8 and len(serial[1]) == 4
+    # same packings, bit for bit (printed to 7 digits), same summary apart from CPU time
+    assert parallel == serial
+
+
+def test_cli_rejects_bad_jobs(capsys):
+    with pytest.raises(SystemExit):
+        bench.main(["compare", "--jobs", "0"])
+    assert "--jobs must be >= 1, got 0" in capsys.readouterr().err
