@@ -29,3 +29,13 @@ def test_cli_rejects_bad_jobs(capsys):
     with pytest.raises(SystemExit):
         bench.main(["compare", "--jobs", "0"])
     assert "--jobs must be >= 1, got 0" in capsys.readouterr().err
+
+
+def test_bisect_tol_is_passed_to_the_bisection(capsys):
+    bench.compare([(1.0, 0.0)], [1], 32, ("bisect",), bisect_tol=1e-3)
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if "'bisect'" in x)
+    assert "'bisect_tol': 0.001" in line
+    # the reported uncertainty is half the final bracket, below half the tolerance
+    err = float(line.split(" err=")[1].split()[0])
+    assert 0 < err <= 5e-4

@@ -15,7 +15,8 @@ Studies (each prints one line per packing and name=value summary lines):
 * ``physics``: mono and the 50:50 R_r = 1/1.4 mixture: mean phi_J, backbone Z, Q6.
 
 Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs"),
-``--jobs`` (compare: packings in parallel processes; same table as serial).
+``--jobs`` (compare: packings in parallel processes; same table as serial),
+``--bisect-tol`` (compare: the bisection's tolerance).
 All CPU times are of one thread (``time.process_time``).
 """
 
@@ -71,6 +72,11 @@ class Sample:
     line: str
 
 
+def _sd(values: np.ndarray) -> float:
+    """Sample standard deviation; NaN for a single sample (no scatter to estimate)."""
+    return float(values.std(ddof=1)) if values.size > 1 else float("nan")
+
+
 def _line(point, seed, values, result) -> str:
     o = result.outcome
     return (
@@ -114,7 +120,8 @@ def precision(points, seeds, n) -> None:
     print(f"max_abs_change={worst:.2e}")
 
 
-def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1) -> None:
+def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1,
+            bisect_tol=None) -> None:
     """Protocols from the same starts: phi_J, offsets to the reference, cost.
 
     The reference is ``bisect`` when it is among ``protocols``, else the default
@@ -122,7 +129,12 @@ def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1) -> Non
     that many processes (the most expensive protocols first); each packing is the same
     computation as in a serial run and its CPU seconds are its own process's, so the
     table does not depend on ``jobs``. Packing lines come in completion order.
+    ``bisect_tol`` overrides the bisection's tolerance (default ``ProtocolSettings``'s);
+    its trials do not depend on it, so a looser one is the prefix of a tighter run.
     """
+    variants = dict(PROTOCOL_VARIANTS)
+    if bisect_tol is not None:
+        variants["bisect"] = {**variants["bisect"], "bisect_tol": bisect_tol}
     reference = "bisect" if "bisect" in protocols else "extrapolate/quench"
     protocols = [reference, *[p for p in protocols if p != reference]]
     print(f"reference={reference}")
@@ -131,11 +143,11 @@ def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1) -> Non
     samples = {}
     if jobs <= 1:
         for point, name, s in tasks:
-            samples[point, name, s] = _sample(point, s, n, PROTOCOL_VARIANTS[name])
+            samples[point, name, s] = _sample(point, s, n, variants[name])
             print(samples[point, name, s].line, flush=True)
     else:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(_sample, point, s, n, PROTOCOL_VARIANTS[name]): (point, name, s)
+            futures = {pool.submit(_sample, point, s, n, variants[name]): (point, name, s)
                        for point, name, s in tasks}
             for future in as_completed(futures):
                 samples[futures[future]] = future.result()
@@ -148,8 +160,8 @@ def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1) -> Non
             offset = phi - ref
             print(
                 f"protocol={name} Rr={point[0]} Xs={point[1]} n={n}: "
-                f"mean={phi.mean():.5f} sd={phi.std(ddof=1):.5f} "
-                f"offset_mean={offset.mean():+.5f} offset_sd={offset.std(ddof=1):.5f} "
+                f"mean={phi.mean():.5f} sd={_sd(phi):.5f} "
+                f"offset_mean={offset.mean():+.5f} offset_sd={_sd(offset):.5f} "
                 f"evals_median={statistics.median(r.force_evaluations for r in results):.3g} "
                 f"cpu_median={statistics.median(r.cpu_seconds for r in results):.1f}"
             )
@@ -172,7 +184,7 @@ def physics(points, seeds, n) -> None:
         q6 = max(r.observables.q6 for r in results)
         print(
             f"physics Rr={point[0]:.4f} Xs={point[1]} n={n}: phi_j_mean={phi.mean():.5f} "
-            f"phi_j_sd={phi.std(ddof=1):.5f} z_backbone_min={z.min():.4f} "
+            f"phi_j_sd={_sd(phi):.5f} z_backbone_min={z.min():.4f} "
             f"z_minus_bound_min={(z - bound).min():+.4f} q6_max={q6:.4f}"
         )
 
@@ -191,6 +203,9 @@ def main(argv: list[str] | None = None) -> None:
                         help=f"compare: comma list of {sorted(PROTOCOL_VARIANTS)}")
     parser.add_argument("--jobs", type=int, default=1,
                         help="compare: packings run in this many processes (default 1)")
+    parser.add_argument("--bisect-tol", type=float, default=None,
+                        help="compare: the bisection's tolerance on phi "
+                        f"(default {ProtocolSettings().bisect_tol:g})")
     args = parser.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",")]
     print(f"study={args.study} n={args.n} seeds={seeds}", file=sys.stderr)
@@ -200,7 +215,10 @@ def main(argv: list[str] | None = None) -> None:
             parser.error(f"--protocols: unknown {sorted(unknown)}")
         if args.jobs < 1:
             parser.error(f"--jobs must be >= 1, got {args.jobs}")
-        compare(_points(args.points), seeds, args.n, tuple(args.protocols.split(",")), args.jobs)
+        if args.bisect_tol is not None and not args.bisect_tol > 0:
+            parser.error(f"--bisect-tol must be > 0, got {args.bisect_tol}")
+        compare(_points(args.points), seeds, args.n, tuple(args.protocols.split(",")),
+                args.jobs, args.bisect_tol)
         return
     STUDIES[args.study](_points(args.points), seeds, args.n)
 
