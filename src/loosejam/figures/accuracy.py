@@ -63,7 +63,10 @@ def _panel_protocol_error(ax, stats: xr.Dataset) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("CPU time per sample (s)")
     ax.set_ylabel(r"$|\phi_J - \phi_J^{\rm ref}|$ (same start)")
-    ax.legend(loc="best", fontsize=5, frameon=False)
+    # a decade of room below the data for the legend, which would hide points elsewhere
+    low, high = ax.get_ylim()
+    ax.set_ylim(low / 30, high)
+    ax.legend(loc="lower left", fontsize=5, frameon=False)
 
 
 def _point_label(stats: xr.Dataset, p: int) -> str:
@@ -127,6 +130,12 @@ def _panel_strategies(ax, stats: xr.Dataset, paper_seeds: int = 5) -> None:
         colour = PALETTE[k % len(PALETTE)]
         ax.plot(seeds * pair_cost, sd / np.sqrt(seeds), "-", color=colour, lw=0.9,
                 label=f"N={n}, more seeds")
+        # the per-seed s.d. is itself estimated from the study's seeds: +-1 SE band
+        used = int(stats.n_ok.sel(pick).sel(n_particles=n).min())
+        if used >= 2:
+            band = sd / np.sqrt(2.0 * (used - 1))
+            ax.fill_between(seeds * pair_cost, (sd - band) / np.sqrt(seeds),
+                            (sd + band) / np.sqrt(seeds), color=colour, alpha=0.15, lw=0)
         paper_x.append(paper_seeds * pair_cost)
         paper_y.append(sd / np.sqrt(paper_seeds))
         ax.plot(paper_x[-1], paper_y[-1], "o", mfc="none", color=colour, ms=4)
@@ -141,7 +150,7 @@ def _panel_strategies(ax, stats: xr.Dataset, paper_seeds: int = 5) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("total CPU time for one $\\Delta$ (s)")
     ax.set_ylabel(r"SE of $\Delta$")
-    ax.legend(loc="best", fontsize=5, frameon=False)
+    ax.legend(loc="lower left", fontsize=5, frameon=False)
 
 
 def _panel_delta(ax, stats: xr.Dataset) -> None:
@@ -186,7 +195,7 @@ def _panel_theory(ax, stats: xr.Dataset) -> None:
     twin.set_yscale("log")
     twin.set_ylabel("solve time (s)", color=PALETTE[1])
     lines = ax.get_lines() + twin.get_lines()
-    ax.legend(lines, [line.get_label() for line in lines], loc="best", fontsize=5,
+    ax.legend(lines, [line.get_label() for line in lines], loc="center left", fontsize=5,
               frameon=False)
 
 
