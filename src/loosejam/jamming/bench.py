@@ -17,7 +17,8 @@ Studies (each prints one line per packing and name=value summary lines):
 Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs"),
 ``--jobs`` (compare: packings in parallel processes; same table as serial),
 ``--bisect-tol`` (compare: the bisection's tolerance).
-All CPU times are of one thread (``time.process_time``).
+All CPU times are of one thread (``time.process_time``). Results go to stdout, the
+packings' progress lines (at most one per packing every 2 s) to stderr.
 """
 
 from __future__ import annotations
@@ -89,7 +90,9 @@ def _line(point, seed, values, result) -> str:
 
 
 def _jam(point, seed, n, values):
-    return jam_packing(point[0], point[1], seed, n, ProtocolSettings(**values), progress=None)
+    # progress (phase, phi, p, evaluations; one line per 2 s) on stderr, data on stdout
+    return jam_packing(point[0], point[1], seed, n, ProtocolSettings(**values),
+                       progress=sys.stderr)
 
 
 def _run(point, seed, n, values):
