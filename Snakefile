@@ -17,11 +17,11 @@ import pandas as pd
 from snakemake.utils import Paramspace, min_version, validate
 
 from loosejam.config import schema_path, validate_config
+from loosejam.io import source_hash
 from loosejam.workflow import (
     accuracy_jobs,
     canonical_point,
     jam_points,
-    source_hash,
     wants_positions,
 )
 

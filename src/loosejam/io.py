@@ -8,6 +8,7 @@ and booleans as ints.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import subprocess
@@ -148,6 +149,36 @@ def apply_schema(ds: xr.Dataset) -> xr.Dataset:
             raise KeyError(f"variable {name!r} is not in loosejam.io.VARIABLES")
         ds[name].attrs.update(VARIABLES[name])
     return ds
+
+
+#: Sources in dem/, analysis/ and jamming/ that cannot change a packing's file.
+NOT_IN_SOURCE_HASH = frozenset(
+    {"bench.py", "handwritten.py", "valley.py", "pair_correlation.py", "lattices.py",
+     "accuracy.py"}
+)
+
+
+def source_hash(extra: tuple[str, ...] = ()) -> str:
+    """SHA-256 of the package sources that decide a packing (dem, analysis, jamming).
+
+    Snakemake does not see src/: the jam rule carries this hash in its params so that
+    a kernel change reruns the jobs it affects. Benchmarks and the figure-only
+    analysis modules (``NOT_IN_SOURCE_HASH``) are left out, so editing them does not
+    rerun hundreds of packings. ``extra``: package-relative files hashed as well (the
+    accuracy study's job adds ``jamming/accuracy.py``).
+    """
+    root = Path(__file__).parent
+    digest = hashlib.sha256()
+    for name in extra:
+        digest.update(name.encode())
+        digest.update((root / name).read_bytes())
+    for folder in ("dem", "analysis", "jamming"):
+        for path in sorted((root / folder).rglob("*.py")):
+            if path.name in NOT_IN_SOURCE_HASH:
+                continue
+            digest.update(path.relative_to(root).as_posix().encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 def git_commit(path: str | os.PathLike[str] = ".") -> str:

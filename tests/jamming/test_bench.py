@@ -39,3 +39,20 @@ def test_bisect_tol_is_passed_to_the_bisection(capsys):
     # the reported uncertainty is half the final bracket, below half the tolerance
     err = float(line.split(" err=")[1].split()[0])
     assert 0 < err <= 5e-4
+
+
+def test_cache_makes_the_comparison_resumable(capsys, tmp_path, monkeypatch):
+    args = ([(1.0, 0.0)], [1, 2], 32, ("extrapolate/quench",))
+    bench.compare(*args, cache=tmp_path)
+    first = capsys.readouterr().out
+    assert len(list(tmp_path.glob("*.json"))) == 2 and not list(tmp_path.glob("*.tmp"))
+    calls = []
+    real = bench._jam
+    monkeypatch.setattr(bench, "_jam", lambda *a: calls.append(a) or real(*a))
+    bench.compare(*args, cache=tmp_path)
+    assert calls == [] and capsys.readouterr().out == first  # read back, CPU times included
+    # another setting is another packing: run, not read
+    bench.compare(*args, bisect_tol=1e-3, cache=tmp_path)  # bisect not among protocols
+    assert calls == []
+    bench.compare([(1.0, 0.0)], [1, 2], 32, ("bisect",), bisect_tol=1e-3, cache=tmp_path)
+    assert len(calls) == 2 and len(list(tmp_path.glob("*.json"))) == 4

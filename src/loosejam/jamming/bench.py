@@ -16,7 +16,8 @@ Studies (each prints one line per packing and name=value summary lines):
 
 Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs"),
 ``--jobs`` (compare: packings in parallel processes; same table as serial),
-``--bisect-tol`` (compare: the bisection's tolerance).
+``--bisect-tol`` (compare: the bisection's tolerance), ``--cache DIR`` (compare:
+resumable; finished packings are stored in DIR and not rerun).
 All CPU times are of one thread (``time.process_time``). Results go to stdout, the
 packings' progress lines (at most one per packing every 2 s) to stderr.
 """
@@ -24,13 +25,18 @@ packings' progress lines (at most one per packing every 2 s) to stderr.
 from __future__ import annotations
 
 import argparse
+import hashlib
+import json
+import os
 import statistics
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
 
+from ..io import source_hash
 from .job import jam_packing
 from .protocols import ProtocolSettings
 
@@ -101,10 +107,25 @@ def _run(point, seed, n, values):
     return result
 
 
-def _sample(point, seed, n, values) -> Sample:
+def _sample(point, seed, n, values, cache=None, source="") -> Sample:
+    """One packing's Sample; with ``cache`` (a folder) read it from there if a run of the
+    same start, settings and engine sources (``source``) is stored, else run and store it."""
+    if cache is not None:
+        record = {"size_ratio": point[0], "x_small": point[1], "seed": seed, "n_particles": n,
+                  "settings": values, "source": source}
+        key = hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()[:20]
+        path = Path(cache) / f"{key}.json"
+        if path.exists():
+            return Sample(**json.loads(path.read_text())["sample"])
     result = _jam(point, seed, n, values)
-    return Sample(result.outcome.phi_j, result.force_evaluations, result.cpu_seconds,
-                  _line(point, seed, values, result))
+    sample = Sample(result.outcome.phi_j, result.force_evaluations, result.cpu_seconds,
+                    _line(point, seed, values, result))
+    if cache is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        partial = path.with_suffix(f".{os.getpid()}.tmp")
+        partial.write_text(json.dumps({"packing": record, "sample": asdict(sample)}, indent=1))
+        os.replace(partial, path)  # a killed run leaves no half-written entry
+    return sample
 
 
 def precision(points, seeds, n) -> None:
@@ -124,7 +145,7 @@ def precision(points, seeds, n) -> None:
 
 
 def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1,
-            bisect_tol=None) -> None:
+            bisect_tol=None, cache=None) -> None:
     """Protocols from the same starts: phi_J, offsets to the reference, cost.
 
     The reference is ``bisect`` when it is among ``protocols``, else the default
@@ -134,7 +155,11 @@ def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1,
     table does not depend on ``jobs``. Packing lines come in completion order.
     ``bisect_tol`` overrides the bisection's tolerance (default ``ProtocolSettings``'s);
     its trials do not depend on it, so a looser one is the prefix of a tighter run.
+    ``cache``: a folder that makes the comparison resumable; each finished packing is
+    stored there (one JSON file, keyed by start, settings and the engine's source hash)
+    and read back instead of rerun, so a long comparison can be finished in several runs.
     """
+    source = source_hash() if cache is not None else ""
     variants = dict(PROTOCOL_VARIANTS)
     if bisect_tol is not None:
         variants["bisect"] = {**variants["bisect"], "bisect_tol": bisect_tol}
@@ -146,11 +171,12 @@ def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1,
     samples = {}
     if jobs <= 1:
         for point, name, s in tasks:
-            samples[point, name, s] = _sample(point, s, n, variants[name])
+            samples[point, name, s] = _sample(point, s, n, variants[name], cache, source)
             print(samples[point, name, s].line, flush=True)
     else:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(_sample, point, s, n, variants[name]): (point, name, s)
+            futures = {pool.submit(_sample, point, s, n, variants[name], cache, source):
+                       (point, name, s)
                        for point, name, s in tasks}
             for future in as_completed(futures):
                 samples[futures[future]] = future.result()
@@ -206,6 +232,8 @@ def main(argv: list[str] | None = None) -> None:
                         help=f"compare: comma list of {sorted(PROTOCOL_VARIANTS)}")
     parser.add_argument("--jobs", type=int, default=1,
                         help="compare: packings run in this many processes (default 1)")
+    parser.add_argument("--cache", default=None,
+                        help="compare: folder of finished packings (resumable runs)")
     parser.add_argument("--bisect-tol", type=float, default=None,
                         help="compare: the bisection's tolerance on phi "
                         f"(default {ProtocolSettings().bisect_tol:g})")
@@ -221,7 +249,7 @@ def main(argv: list[str] | None = None) -> None:
         if args.bisect_tol is not None and not args.bisect_tol > 0:
             parser.error(f"--bisect-tol must be > 0, got {args.bisect_tol}")
         compare(_points(args.points), seeds, args.n, tuple(args.protocols.split(",")),
-                args.jobs, args.bisect_tol)
+                args.jobs, args.bisect_tol, args.cache)
         return
     STUDIES[args.study](_points(args.points), seeds, args.n)
 
