@@ -1,4 +1,4 @@
-"""The protocol benchmark's table does not depend on how many processes ran it."""
+"""The protocol benchmark: --jobs gives the serial table, --bisect-tol and --cache work."""
 
 import re
 

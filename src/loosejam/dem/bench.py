@@ -10,7 +10,8 @@ excluded (a short warm-up run first).
 
 Lines: the system; the scene kernel's and the hand-written kernel's figures (timed
 interleaved) and the ratio scene / hand-written; with ``--scaling`` one line per N
-(1000 ... 100000) with its figure and rebuilds per 1000 steps, then
+(1000 ... 100000) with its figure, rebuilds per 1000 steps and the cost of one
+rebuild (ns per particle), then
 ``scaling_max_over_min``; ``rebuilds_per_1000_steps``;
 ``dynamics_ns_per_particle_step`` (velocity Verlet, no effect),
 ``damped_dynamics_ns_per_particle_step`` (with viscous damping) on the line before
@@ -28,6 +29,7 @@ import numpy as np
 from loosejam.dem.dynamics import run_dynamics
 from loosejam.dem.fire import minimise, prepare_cache
 from loosejam.dem.handwritten import fire_hertz_handwritten
+from loosejam.dem.neighbours import build_list
 from loosejam.dem.scene import Scene
 from loosejam.dem.state import State, random_state
 
@@ -68,6 +70,14 @@ def time_fire(start: State, scene: Scene, steps: int, repeats: int) -> tuple[flo
         )
         rebuilds = out[0].n_rebuilds
     return float(np.median(times)) / (start.n * steps) * 1e9, rebuilds
+
+
+def time_rebuild(start: State, skin: float, repeats: int) -> float:
+    """Median ns per particle of one neighbour-list build (sort + half list) of ``start``."""
+    build_list(start.positions, start.diameters, start.box, skin)  # compile / warm up
+    times = [_cpu(lambda: build_list(start.positions, start.diameters, start.box, skin))
+             for _ in range(max(repeats, 5))]
+    return float(np.median(times)) / start.n * 1e9
 
 
 def _run_handwritten(state: State, scene: Scene, steps: int) -> int:
@@ -158,7 +168,8 @@ def main(argv: Sequence[str] | None = None) -> None:
             figures.append(ns)
             print(
                 f"scaling_n={n} ns_per_particle_step={ns:.2f} "
-                f"rebuilds_per_1000_steps={1000 * reb / scaling_steps:.1f}"
+                f"rebuilds_per_1000_steps={1000 * reb / scaling_steps:.1f} "
+                f"rebuild_ns_per_particle={time_rebuild(s, args.skin, args.repeats):.0f}"
             )
         print(f"scaling_max_over_min={max(figures) / min(figures):.3f}")
 

@@ -63,7 +63,7 @@ def _panel_protocol_error(ax, stats: xr.Dataset) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("CPU time per sample (s)")
     ax.set_ylabel(r"$|\phi_J - \phi_J^{\rm ref}|$ (same start)")
-    # a decade of room below the data for the legend, which would hide points elsewhere
+    # 1.5 decades of room below the data for the legend, which would hide points elsewhere
     low, high = ax.get_ylim()
     ax.set_ylim(low / 30, high)
     ax.legend(loc="lower left", fontsize=5, frameon=False)
