@@ -198,7 +198,8 @@ class Driver:
         time step when ``adaptive_dt``; None keeps the scene's dt. ``decide``: the
         caller must know jammed from unjammed (bisection, the start), so FIRE is run
         in chunks of ``max_steps`` until it converges: an unjammed state near phi_J
-        relaxes slowly, and stopping it early would call it jammed.
+        relaxes slowly, and stopping it early would call it jammed. Each further
+        chunk takes its time step from the mean contact force of the previous one.
         """
         s = self.settings
         while True:
@@ -215,6 +216,12 @@ class Driver:
             self.minimisations += 1
             if result.converged or not decide:
                 break
+            # The next chunk starts where this one stopped, so its time step follows
+            # the contact forces reached so far: a state jamming from an unjammed
+            # start (no hint) would otherwise keep the stiff start's small dt for
+            # every chunk (the paper rule at N = 5000 stalled for an hour this way).
+            if result.mean_contact_force > 0.0:
+                force_hint = result.mean_contact_force
         if not result.converged:
             self.unconverged += 1
             if self.force_evaluations >= s.max_force_evaluations:
