@@ -12,8 +12,10 @@ from loosejam.dem import State
 from loosejam.jamming import (
     ProtocolSettings,
     composition,
+    initial_state,
     jam_dataset,
     jam_packing,
+    protocols,
     run_protocol,
 )
 
@@ -181,3 +183,37 @@ def test_cli_rejects_bad_input_before_any_work(tmp_path, flag, value):
     done = _cli(out, **{flag: value})
     assert done.returncode == 2 and value in done.stderr
     assert not out.exists()
+
+
+def test_each_decide_chunk_takes_its_time_step_from_the_contact_forces(monkeypatch):
+    # A random start at phi = 0.70 (above phi_J) relaxes for thousands of FIRE steps;
+    # chunks of 300 steps force several of them. The first chunk has no force hint
+    # (the start's dt); every further one must use the mean contact force of the
+    # chunk before it, or a packing that jams from an unjammed start keeps a dt
+    # ~30x too small near p ~ 1e-6 (the paper rule's hour-long stall at N = 5000).
+    from loosejam.jamming.protocols import Driver
+
+    settings = ProtocolSettings(max_steps=300, max_force_evaluations=10**6)
+    driver = Driver(settings, progress=None)
+    state = initial_state(composition(64, 1.0, 0.0), 3, 0.70)
+    hints, results = [], []
+    scene_for, minimise_chunk = driver._scene_for, protocols.minimise
+
+    def spy_scene(force_hint):
+        hints.append(force_hint)
+        return scene_for(force_hint)
+
+    def spy_minimise(*args, **kwargs):
+        results.append(minimise_chunk(*args, **kwargs))
+        return results[-1]
+
+    monkeypatch.setattr(driver, "_scene_for", spy_scene)
+    monkeypatch.setattr(protocols, "minimise", spy_minimise)
+    final = driver.minimise(state, decide=True)
+    assert final.converged and len(results) >= 3
+    assert hints[0] is None
+    assert hints[1:] == [r.mean_contact_force for r in results[:-1]]
+    # A jammed packing: its contacts carry force, so the hints are real and the
+    # scene's dt follows them (dt ~ f^(-1/6) for Hertz).
+    assert all(h > 0 for h in hints[1:])
+    assert driver._scene_for(hints[-1]).fire.dt_start != driver.scene.fire.dt_start
