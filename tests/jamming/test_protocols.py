@@ -125,14 +125,20 @@ def test_budget_exhaustion_is_a_status_not_an_exception():
     assert ds.status.item() == 1 and np.isnan(ds.phi_j.item())
 
 
-def test_paper_rule_lies_above_the_jamming_point():
-    # A 50:50 mixture with R_r = 1/1.4: small mono packings can crystallise.
-    paper = _jam(1 / 1.4, 0.5, 7, 64, protocol="paper")
-    extrapolated = _jam(1 / 1.4, 0.5, 7, 64)
-    assert extrapolated.observables.crystal_fraction < 0.1
-    assert paper.outcome.status == "ok"
+def test_paper_rule_stops_within_the_strain_step_where_z_reaches_six():
+    # The rule's phi is interpolated in Z inside the last strain step, so it lies
+    # between the last two states, and the final state has Z (rattlers included)
+    # >= 6. No sign against the default is asserted: measured at N = 500-5000 the
+    # rule lies 5-8e-3 below it (README), at N = 64 the sign varies by seed.
+    settings = {"protocol": "paper", "strain_step": 2e-4}
+    paper = _jam(1 / 1.4, 0.5, 7, 64, **settings)
+    outcome = paper.outcome
+    assert outcome.status == "ok"
     assert paper.observables.z_all >= 6.0 - 1e-12
-    assert paper.outcome.phi_j > extrapolated.outcome.phi_j
+    last_step = 2.0 * outcome.phi_j_err
+    assert 0 < last_step <= outcome.state.phi * 10 * settings["strain_step"] * 1.01
+    assert outcome.state.phi - last_step <= outcome.phi_j <= outcome.state.phi
+    assert 0.60 < outcome.phi_j < 0.70
 
 
 def test_bisection_brackets_its_answer_to_the_tolerance():
