@@ -2,6 +2,7 @@
 
 import re
 
+import numpy as np
 import pytest
 
 from loosejam.jamming import bench
@@ -56,3 +57,44 @@ def test_cache_makes_the_comparison_resumable(capsys, tmp_path, monkeypatch):
     assert calls == []
     bench.compare([(1.0, 0.0)], [1, 2], 32, ("bisect",), bisect_tol=1e-3, cache=tmp_path)
     assert len(calls) == 2 and len(list(tmp_path.glob("*.json"))) == 4
+
+
+def test_delta_lines_are_paired_by_seed(capsys):
+    # Brute force from the printed packings: Delta = phi(point) - phi(mono) per seed,
+    # averaged; the offset shift is Delta minus the reference protocol's Delta.
+    bench.compare([(1.0, 0.0), (0.9, 0.5)], [1, 2, 3], 32,
+                  ("extrapolate/quench", "extrapolate/compress"))
+    out = capsys.readouterr().out
+    phi = {(rr, "preparation': 'compress" in cfg, int(seed)): float(p) for rr, seed, cfg, p in
+           re.findall(r"Rr=(\S+) Xs=\S+ seed=(\d+) (\{.*?\}): status=ok phi_j=(\S+)", out)}
+    lines = {m[0]: (float(m[1]), float(m[2]), float(m[3])) for m in re.findall(
+        r"delta protocol=(\S+) Rr=0.9 Xs=0.5 n=32: delta=(\S+) delta_sem=(\S+) "
+        r"offset_shift=(\S+)", out)}
+
+    def delta(compress):
+        return np.array([phi["0.9000", compress, s] - phi["1.0000", compress, s]
+                         for s in (1, 2, 3)])
+
+    for name, compress in (("extrapolate/quench", False), ("extrapolate/compress", True)):
+        mean, sem, shift = lines[name]
+        d = delta(compress)
+        assert mean == pytest.approx(d.mean(), rel=1e-2, abs=1e-6)
+        assert sem == pytest.approx(d.std(ddof=1) / np.sqrt(3), rel=5e-2, abs=1e-6)
+        assert shift == pytest.approx((d - delta(False)).mean(), rel=1e-2, abs=1e-6)
+    assert lines["extrapolate/quench"][2] == 0.0  # the reference against itself
+
+
+def test_set_overrides_reach_physics_and_bad_ones_fail_first(capsys):
+    bench.main(["physics", "--n", "32", "--seeds", "1", "--points", "mono",
+                "--set", "pressure_floor=1e-4"])
+    coarse = capsys.readouterr().out
+    bench.main(["physics", "--n", "32", "--seeds", "1", "--points", "mono"])
+    default = capsys.readouterr().out
+    # the floor is reached: the final pressure line differs, phi_J moves with the fit
+    assert "pressure_floor" in coarse and coarse != default
+    with pytest.raises(SystemExit):
+        bench.main(["physics", "--set", "pressure_floor=-1"])
+    assert "pressure_floor" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        bench.main(["precision", "--set", "pressure_floor=1e-7"])
+    assert "--set applies to cost and physics" in capsys.readouterr().err

@@ -10,14 +10,19 @@ Studies (each prints one line per packing and name=value summary lines):
   ``max_abs_change=<value>`` last.
 * ``compare``: ``bisect``, ``extrapolate`` with each preparation, and ``paper`` from
   the same starts (``--protocols`` picks some); means, scatter, per-sample offsets to
-  bisect (or to the default when bisect is not run), force evaluations, CPU seconds.
+  bisect (or to the default when bisect is not run), force evaluations, CPU seconds;
+  with mono among the points, ``delta`` lines per other point and protocol: Delta =
+  phi_J - phi_J(mono) paired by seed and the change of the offset to the reference
+  (``offset_shift``), each with its standard error over seeds.
 * ``cost``: the default protocol at ``--n`` (5000): ``median_cpu_seconds=<value>`` last.
 * ``physics``: mono and the 50:50 R_r = 1/1.4 mixture: mean phi_J, backbone Z, Q6.
 
 Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs"),
 ``--jobs`` (compare: packings in parallel processes; same table as serial),
 ``--bisect-tol`` (compare: the bisection's tolerance), ``--cache DIR`` (compare:
-resumable; finished packings are stored in DIR and not rerun).
+resumable; finished packings are stored in DIR and not rerun), ``--set KEY=VALUE``
+(cost, physics: a ``ProtocolSettings`` field other than the default's, as for
+``python -m loosejam jam``).
 All CPU times are of one thread (``time.process_time``). Results go to stdout, the
 packings' progress lines (at most one per packing every 2 s) to stderr.
 """
@@ -36,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..__main__ import _overrides
 from ..io import source_hash
 from .job import jam_packing
 from .protocols import ProtocolSettings
@@ -194,19 +200,42 @@ def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1,
                 f"evals_median={statistics.median(r.force_evaluations for r in results):.3g} "
                 f"cpu_median={statistics.median(r.cpu_seconds for r in results):.1f}"
             )
+    _print_deltas(samples, points, seeds, n, protocols, reference)
 
 
-def cost(points, seeds, n) -> None:
-    """Median CPU seconds and force evaluations of the default protocol."""
-    results = [_run(p, s, n, {}) for p in points for s in seeds]
+def _print_deltas(samples, points, seeds, n, protocols, reference) -> None:
+    # Delta = phi_J(point) - phi_J(mono), paired by seed (the same start for every
+    # composition), and how much the protocol's offset to the reference moves with
+    # composition: only that change can fake or hide a valley.
+    mono = (1.0, 0.0)
+    if mono not in points:
+        return
+    phi = {key: sample.phi_j for key, sample in samples.items()}
+    for point in (p for p in points if p != mono):
+        for name in protocols:
+            delta = np.array([phi[point, name, s] - phi[mono, name, s] for s in seeds])
+            shift = delta - np.array([phi[point, reference, s] - phi[mono, reference, s]
+                                      for s in seeds])
+            root_n = np.sqrt(len(seeds))
+            print(
+                f"delta protocol={name} Rr={point[0]} Xs={point[1]} n={n}: "
+                f"delta={delta.mean():+.2e} delta_sem={_sd(delta) / root_n:.1e} "
+                f"offset_shift={shift.mean():+.2e} offset_shift_sem={_sd(shift) / root_n:.1e}"
+            )
+
+
+def cost(points, seeds, n, settings=None) -> None:
+    """Median CPU seconds and force evaluations of the default protocol (or of the
+    default with ``settings``, a dict of ``ProtocolSettings`` fields, overridden)."""
+    results = [_run(p, s, n, settings or {}) for p in points for s in seeds]
     print(f"median_force_evaluations={statistics.median(r.force_evaluations for r in results):.4g}")
     print(f"median_cpu_seconds={statistics.median(r.cpu_seconds for r in results):.1f}")
 
 
-def physics(points, seeds, n) -> None:
-    """Mean phi_J, backbone Z and Q6 per point."""
+def physics(points, seeds, n, settings=None) -> None:
+    """Mean phi_J, backbone Z and Q6 per point (``settings`` as for ``cost``)."""
     for point in points:
-        results = [_run(point, s, n, {}) for s in seeds]
+        results = [_run(point, s, n, settings or {}) for s in seeds]
         phi = np.array([r.outcome.phi_j for r in results])
         z = np.array([r.observables.z_backbone for r in results])
         bound = np.array([6 - 4 / r.observables.n_backbone for r in results])
@@ -237,6 +266,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--bisect-tol", type=float, default=None,
                         help="compare: the bisection's tolerance on phi "
                         f"(default {ProtocolSettings().bisect_tol:g})")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="cost, physics: override a ProtocolSettings field (repeatable)")
     args = parser.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",")]
     print(f"study={args.study} n={args.n} seeds={seeds}", file=sys.stderr)
@@ -251,7 +282,17 @@ def main(argv: list[str] | None = None) -> None:
         compare(_points(args.points), seeds, args.n, tuple(args.protocols.split(",")),
                 args.jobs, args.bisect_tol, args.cache)
         return
-    STUDIES[args.study](_points(args.points), seeds, args.n)
+    if not args.set:
+        STUDIES[args.study](_points(args.points), seeds, args.n)
+        return
+    if args.study not in ("cost", "physics"):
+        parser.error(f"--set applies to cost and physics, not {args.study}")
+    try:
+        settings = _overrides(args.set)
+        ProtocolSettings(**settings)  # a bad field or value fails before any work
+    except (TypeError, ValueError) as err:
+        parser.error(f"--set: {err}")
+    STUDIES[args.study](_points(args.points), seeds, args.n, settings)
 
 
 if __name__ == "__main__":
