@@ -197,10 +197,8 @@ def test_each_decide_chunk_takes_its_time_step_from_the_contact_forces(monkeypat
     # (the start's dt); every further one must use the mean contact force of the
     # chunk before it, or a packing that jams from an unjammed start keeps a dt
     # ~30x too small near p ~ 1e-6 (the paper rule's hour-long stall at N = 5000).
-    from loosejam.jamming.protocols import Driver
-
     settings = ProtocolSettings(max_steps=300, max_force_evaluations=10**6)
-    driver = Driver(settings, progress=None)
+    driver = protocols.Driver(settings, progress=None)
     state = initial_state(composition(64, 1.0, 0.0), 3, 0.70)
     hints, results = [], []
     scene_for, minimise_chunk = driver._scene_for, protocols.minimise
