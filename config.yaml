@@ -18,7 +18,7 @@ simulation:
     preparation: quench
     quench_phi: 0.68
     force_tol: 1.0e-7
-    pressure_floor: 1.0e-6
+    pressure_floor: 5.0e-7
     fit_decades: 1.0
     steps_per_decade: 3
   save_positions:        # packings whose positions Figure 2 needs (R_r = 0.85)

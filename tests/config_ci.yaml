@@ -16,7 +16,7 @@ theory:
 accuracy:            # snakemake --cores 2 --configfile tests/config_ci.yaml accuracy
   methods:
     - {name: extrapolate, protocol: extrapolate, knob: pressure_floor,
-       levels: [1.0e-4, 1.0e-5, 1.0e-6], n_particles: [64, 128], seeds: [1, 2, 3]}
+       levels: [1.0e-4, 1.0e-5, 1.0e-6, 5.0e-7], n_particles: [64, 128], seeds: [1, 2, 3]}
     - {name: bisect, protocol: bisect, knob: bisect_tol,
        levels: [2.0e-3, 2.0e-4], n_particles: [64], seeds: [1, 2]}
   theory_resolutions: [11, 21, 41]

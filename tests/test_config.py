@@ -38,7 +38,7 @@ BAD_CONFIGS = [
      "exclusiveMinimum"),
     # the accuracy study: what the schema cannot say is checked by name too
     ({"accuracy": {"strategy": {"method": "nope"}}}, "accuracy.strategy.method", "not among"),
-    ({"accuracy": {"strategy": {"level": 7}}}, "accuracy.strategy.level", "has 4 levels"),
+    ({"accuracy": {"strategy": {"level": 7}}}, "accuracy.strategy.level", "has 5 levels"),
     ({"accuracy": {"methods": [{"name": "a", "protocol": "bisect", "knob": "bisect_tolerance",
                                 "levels": [1e-3, 1e-4], "n_particles": [64],
                                 "seeds": [1, 2]}]}},

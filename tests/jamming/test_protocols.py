@@ -79,7 +79,7 @@ def test_final_state_is_isostatic_and_disordered(mono_small):
     assert obs.isostatic_excess >= 0
     assert obs.z_backbone >= 6 - 4 / obs.n_backbone - 1e-12
     assert abs(obs.z_backbone - 6) < 0.35  # N' ~ 60: 6 - 4/N' plus O(sqrt(p^(2/3)))
-    assert mono_small.outcome.final.pressure <= 1.1e-6
+    assert mono_small.outcome.final.pressure <= 1.1 * ProtocolSettings().pressure_floor
 
 
 def test_one_small_sphere_runs_as_a_binary_packing():

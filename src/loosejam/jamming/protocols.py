@@ -74,7 +74,7 @@ class ProtocolSettings:
     # extrapolation
     preparation: str = "quench"
     quench_phi: float = 0.68
-    pressure_floor: float = 1e-6
+    pressure_floor: float = 5e-7
     steps_per_decade: int = 3
     fit_decades: float = 1.0
     max_dphi: float = 0.01

@@ -90,7 +90,7 @@ properties:
                       description: FIRE stops at max force < force_tol x mean contact force}
           energy_tol: {type: number, minimum: 0, default: 1.0e-16,
                        description: Energy per particle below which a state is unjammed}
-          pressure_floor: {type: number, exclusiveMinimum: 0, default: 1.0e-6,
+          pressure_floor: {type: number, exclusiveMinimum: 0, default: 5.0e-7,
                            description: "extrapolate: lowest pressure of the decompression"}
           fit_decades: {type: number, exclusiveMinimum: 0, default: 1.0,
                         description: "extrapolate: decades of pressure above the floor fitted"}
@@ -239,7 +239,7 @@ properties:
           - name: extrapolate
             protocol: extrapolate
             knob: pressure_floor
-            levels: [1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
+            levels: [1.0e-4, 1.0e-5, 1.0e-6, 5.0e-7, 1.0e-7]
             n_particles: [500, 1000, 2000, 5000]
             seeds: [1, 2, 3, 4]
           - name: bisect
@@ -257,7 +257,7 @@ properties:
         default: {}
         properties:
           method: {type: string, default: extrapolate}
-          level: {type: integer, minimum: 0, default: 2}
+          level: {type: integer, minimum: 0, default: 3}
       theory_resolutions:
         description: >
           n of the n x n theory grids whose Delta = 0 line is compared with the exact
