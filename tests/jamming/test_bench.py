@@ -98,3 +98,22 @@ def test_set_overrides_reach_physics_and_bad_ones_fail_first(capsys):
     with pytest.raises(SystemExit):
         bench.main(["precision", "--set", "pressure_floor=1e-7"])
     assert "--set applies to cost and physics" in capsys.readouterr().err
+
+
+def test_precision_summarises_the_printed_changes_per_notch(capsys):
+    bench.precision([(1.0, 0.0)], [1, 2], 32)
+    out = capsys.readouterr().out
+    changes = {}
+    for name, value in re.findall(r"change\[(\S+)\] .*: (\S+)", out):
+        changes.setdefault(name, []).append(float(value))
+    notches = {m[0]: (float(m[1]), float(m[2]), int(m[3])) for m in re.findall(
+        r"notch name=(\S+) max_abs=(\S+) mean=(\S+) sd=\S+ packings=(\d+)", out)}
+    assert set(notches) == set(changes) and len(changes) == len(bench.NOTCHES) - 1
+    for name, values in changes.items():
+        d = np.array(values)
+        assert notches[name] == (pytest.approx(np.abs(d).max(), rel=1e-2, abs=1e-14),
+                                 pytest.approx(d.mean(), rel=0.1, abs=1e-14), 2)
+    # the path knob (another decompression ladder) is reported but not a precision notch
+    worst = float(re.search(r"max_abs_change=(\S+)", out)[1])
+    assert worst == pytest.approx(max(notches[k][0] for k in notches
+                                      if k != "steps_per_decade+1"), rel=1e-2, abs=1e-14)

@@ -136,17 +136,20 @@ def _sample(point, seed, n, values, cache=None, source="") -> Sample:
 
 def precision(points, seeds, n) -> None:
     """Per-sample change of phi_J when each knob is tightened one notch."""
-    worst = 0.0
+    changes = {name: [] for name in NOTCHES if name != "base"}
     for point in points:
         for seed in seeds:
             base = _run(point, seed, n, {}).outcome.phi_j
-            for name, values in NOTCHES.items():
-                if name == "base":
-                    continue
-                change = _run(point, seed, n, values).outcome.phi_j - base
-                if name != "steps_per_decade+1":  # a different path, not a precision knob
-                    worst = max(worst, abs(change))
+            for name in changes:
+                change = _run(point, seed, n, NOTCHES[name]).outcome.phi_j - base
+                changes[name].append(change)
                 print(f"change[{name}] Rr={point[0]} Xs={point[1]} seed={seed}: {change:+.2e}")
+    for name, values in changes.items():
+        d = np.array(values)
+        print(f"notch name={name} max_abs={np.abs(d).max():.2e} mean={d.mean():+.1e} "
+              f"sd={_sd(d):.1e} packings={d.size}")
+    # steps_per_decade+1 takes a different path: a protocol parameter, not a precision knob
+    worst = max(np.abs(v).max() for k, v in changes.items() if k != "steps_per_decade+1")
     print(f"max_abs_change={worst:.2e}")
 
 
