@@ -16,6 +16,9 @@ def test_accuracy_figure_has_six_panels_and_saves(tmp_path):
     assert len(fig.axes) >= 6  # six panels (+ the theory twin axis when present)
     labels = [ax.get_title(loc="left") for ax in fig.axes[:6]]
     assert labels == ["(a)", "(b)", "(c)", "(d)", "(e)", "(f)"]
+    # panel (b): each point's fit line names the point it fits (their Omega may agree)
+    fits = [t.get_text() for t in fig.axes[1].get_legend().get_texts() if "fit" in t.get_text()]
+    assert len(fits) == stats.point.size and fits[0].startswith("mono fit")
     paths = save(fig, tmp_path / "accuracy_cost", {"git_commit": "x", "config_sha256": "y"})
     assert all(p.stat().st_size > 1000 for p in paths)
 

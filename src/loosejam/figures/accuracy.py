@@ -91,7 +91,8 @@ def _panel_scatter(ax, stats: xr.Dataset) -> None:
         if np.isfinite(omega):
             grid = np.geomspace(n.min(), n.max(), 50)
             ax.plot(grid, prefactor * grid**-omega, "--", color=colour, lw=0.8,
-                    label=rf"$\Omega$ = {omega:.2f} $\pm$ {float(stats.omega_err[p]):.2f}")
+                    label=rf"{_point_label(stats, p)} fit: $\Omega$ = {omega:.2f} "
+                    rf"$\pm$ {float(stats.omega_err[p]):.2f}")
     ax.set_xscale("log")
     ax.set_yscale("log")
     _log_ticks_at(ax, stats.n_particles.values)
