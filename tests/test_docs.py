@@ -42,7 +42,7 @@ GENERATED = (
 
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
 FENCE = re.compile(r"^```[^\n]*\n(.*?)^```", re.S | re.M)
-SPAN = re.compile(r"`([^`\n]+)`")
+SPAN = re.compile(r"`([^`]+)`")  # an inline code span may continue on the next line
 PREFIX_ALTERNATION = "|".join(REPO_PREFIXES)
 PATH = re.compile(rf"(?<![\w./~-])((?:{PREFIX_ALTERNATION})/[\w./~*{{}}<>-]*)")
 
