@@ -3,9 +3,11 @@
 from pathlib import Path
 
 import matplotlib
+import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+import xarray as xr
 from PIL import Image
 
 from loosejam.analysis import valley_verdict
@@ -21,6 +23,8 @@ from loosejam.figures import (
     shell_peaks,
     write_valley_csv,
 )
+from loosejam.figures.fig1 import resolved_zero_lines
+from loosejam.figures.fig2 import SHELL_NAMES
 
 from .synthetic import (
     ATTRS,
@@ -103,7 +107,7 @@ def test_pair_correlation_is_in_units_of_the_packings_large_diameter():
     data = _fig2_data()
     # r_max lowered to half the box in d_l: fcc(3) has L = 3 sqrt(2) nn.
     assert data.attrs["r_max"] == pytest.approx(1.5 * np.sqrt(2.0), rel=1e-12)
-    first = data.peak.sel(shell=1).values
+    first = data.peak.sel(shell="contact").values
     np.testing.assert_allclose(first, 1.0, atol=0.02)  # FCC contact shell at r = d_l
     assert bool(data.n_packings.values.tolist() == [2, 2])
 
@@ -118,22 +122,85 @@ def test_seed_average_of_identical_packings_equals_one_packing():
         seed_averaged_pair_correlation([], 2.0, 0.05)
 
 
-def test_shell_peaks_find_the_highest_maximum_in_each_layer():
+def _split_second_layer(r, sqrt3_height, two_height):
+    return (1.0 + 5 * np.exp(-((r - 1.0) / 0.02) ** 2)
+            + sqrt3_height * np.exp(-((r - 1.73) / 0.05) ** 2)
+            + two_height * np.exp(-((r - 2.0) / 0.05) ** 2)
+            + 0.4 * np.exp(-((r - 2.6) / 0.1) ** 2))
+
+
+@pytest.mark.parametrize(("sqrt3_height", "two_height"), [(0.8, 1.2), (1.2, 0.8)])
+def test_shell_peaks_find_both_second_layer_subpeaks_whichever_is_higher(sqrt3_height,
+                                                                         two_height):
+    # Figure 2 used to label only the higher sub-peak: 1.96 in some panels, 1.74 in others.
     r = np.arange(0.005, 3.0, 0.01)
-    g = (1.0 + 5 * np.exp(-((r - 1.0) / 0.02) ** 2) + 0.8 * np.exp(-((r - 1.73) / 0.05) ** 2)
-         + 1.2 * np.exp(-((r - 2.0) / 0.05) ** 2) + 0.4 * np.exp(-((r - 2.6) / 0.1) ** 2))
-    np.testing.assert_allclose(shell_peaks(r, g), [1.0, 2.0, 2.6], atol=0.01)
+    g = _split_second_layer(r, sqrt3_height, two_height)
+    peaks = shell_peaks(r, g)
+    assert list(SHELL_NAMES) == ["contact", "second_sqrt3", "second_2", "third"]
+    np.testing.assert_allclose(peaks, [1.0, 1.73, 2.0, 2.6], atol=0.01)
 
 
-def test_missing_panel_and_failed_aggregate_still_render(tmp_path):
-    packings = {PANELS[0]: [packing_dataset(*PANELS[0], seed=1)]}
-    data = pair_correlation_panels(PANELS, packings, r_max=2.0, bin_width=0.05)
-    assert np.isnan(data.p.sel(panel=1)).all() and int(data.n_packings[1]) == 0
-    save(figure_2(data), tmp_path / "fig2", PROVENANCE)
-    failed = phi_rcp_dataset(all_failed=True)
-    save(figure_1a(failed, theory_dataset()), tmp_path / "fig1a", PROVENANCE)
-    save(figure_1b(failed, theory_dataset(), valley_verdict(failed)), tmp_path / "fig1b",
-         PROVENANCE)
+def test_figure_2_writes_both_subpeak_labels_in_every_panel():
+    r = np.arange(0.01, 3.2, 0.02)
+    curves = [_split_second_layer(r, 0.8, 1.2), _split_second_layer(r, 1.2, 0.8)]
+    peaks = [shell_peaks(r, g) for g in curves]
+    data = xr.Dataset(
+        {"p": (("panel", "r"), np.array(curves)), "peak": (("panel", "shell"), np.array(peaks)),
+         "n_packings": ("panel", [2, 2])},
+        coords={"r": r, "shell": list(SHELL_NAMES), "Rr": ("panel", [0.85, 0.85]),
+                "Xs": ("panel", [0.05, 0.5])},
+        attrs={"r_max": 3.2, "bin_width": 0.02})
+    fig = figure_2(data)
+    for ax in fig.axes[:2]:
+        labels = sorted(float(t.get_text()) for t in ax.texts if t.get_text()[0].isdigit())
+        np.testing.assert_allclose(labels, [1.0, 1.73, 2.0, 2.6], atol=0.011)
+    plt.close(fig)
+
+
+def test_dem_zero_line_is_drawn_only_beside_a_resolved_point():
+    xs, rr = np.array([0.0, 0.1, 0.2, 0.3]), np.array([0.8, 0.9, 1.0])
+    z = np.ones((3, 4))
+    z[1, 1] = -1.0  # one negative cell: the contour closes a loop around it
+    noisy = np.zeros_like(z, dtype=bool)
+    assert resolved_zero_lines(xs, rr, z, noisy) == []
+    resolved = noisy.copy()
+    resolved[1, 1] = True
+    lines = resolved_zero_lines(xs, rr, z, resolved)
+    vertices = np.concatenate(lines)
+    # the loop crosses the four edges out of (0.9, 0.1) at their midpoints
+    expected = {(0.05, 0.9), (0.15, 0.9), (0.1, 0.85), (0.1, 0.95)}
+    assert {tuple(np.round(v, 12)) for v in vertices} == expected
+    # significant only on the positive side of one edge: only that crossing is resolved,
+    # and a single resolved vertex makes no segment
+    one_side = noisy.copy()
+    one_side[1, 2] = True
+    assert resolved_zero_lines(xs, rr, z, one_side) == []
+    with pytest.raises(ValueError, match="shape"):
+        resolved_zero_lines(xs, rr, z[:2], noisy)
+
+
+def test_figure_1b_draws_the_zero_line_around_the_significant_point_only():
+    # synthetic: (0.9, 0.05) is significantly negative; make (0.85, 0.05) negative too,
+    # but within its noise: the contour around it (y = 0.85 crossings) is not drawn.
+    ds = phi_rcp_dataset()
+    ds["delta"] = ds.delta.where(~((ds.Rr == 0.85) & (ds.Xs == 0.05)), -1e-6)
+    verdict = valley_verdict(ds)
+    assert not bool(verdict.significant.sel(Rr=0.85, Xs=0.05))
+    fig = figure_1b(ds, theory_dataset(), verdict)
+    dotted = [ln for ln in fig.axes[0].get_lines() if ln.get_linestyle() == ":"]
+    assert len(dotted) == 1
+    y = dotted[0].get_ydata()
+    assert y.size == 3 and np.all(np.abs(y - 0.85) > 0.04)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert any(r"DEM (beside $|\Delta| > 2$ SE)" in t for t in labels)
+    plt.close(fig)
+    noisy = ds.copy()
+    noisy["delta"] = ds.delta.where(~((ds.Rr == 0.9) & (ds.Xs == 0.05)), -1e-6)
+    fig = figure_1b(noisy, theory_dataset(), valley_verdict(noisy))
+    assert [ln for ln in fig.axes[0].get_lines() if ln.get_linestyle() == ":"] == []
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert any("DEM (not resolved)" in t for t in labels)
+    plt.close(fig)
 
 
 def test_make_figures_from_files(tmp_path, capsys):

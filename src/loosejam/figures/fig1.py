@@ -7,9 +7,14 @@ et al. (2014, dotted) and Desmond & Weeks (2014, dash-dotted), and an inset on
 phi_s -> 0 where the valley would be.
 
 (b) The simulated Delta on the (R_r, X_s) plane (diverging map centred on 0), its
-Delta = 0 contour (dotted) and the theory's (original dashed, fitted solid) on the
-fine grid; grid points filled where |Delta| > 2 SE, the Figure 2 points as a dotted
-circle. X_s on a square-root axis so that the small-X_s corner is visible.
+Delta = 0 contour (dotted) where it is resolved, and the theory's (original dashed,
+fitted solid) on the fine grid; grid points filled where |Delta| > 2 SE, the Figure 2
+points as a dotted circle. X_s on a square-root axis so that the small-X_s corner is
+visible. The simulated contour is interpolated linearly between grid points, so
+each piece of it lies on a grid edge between two points of opposite sign; it is
+drawn only where at least one of the two has |Delta| > 2 SE
+(:func:`resolved_zero_lines`): a sign change between two points within their
+noise is not a line the data resolve (it closed loops around single noisy cells).
 
 Inputs are the datasets (``phi_rcp.nc``, ``theory.nc``, the valley verdict); every
 theory line is read from ``theory.nc``, never recomputed here. Units: all 1.
@@ -177,6 +182,77 @@ def _zero_contour(ax, x, y, z, **style):
     return ax.contour(x, y, np.ma.masked_invalid(z), levels=[0.0], **style)
 
 
+def _crossed_edges(vertex, xs, rr, z, tol):
+    """The grid edges (node pairs, (a, b) indices into (rr, xs)) that a contour vertex
+    lies on and across which z changes sign. A crossing close to a node lies on
+    several edges within ``tol``; the sign change picks the one that was crossed."""
+    x, y = vertex
+    edges = []
+    for a in np.flatnonzero(np.abs(rr - y) <= tol[1]):
+        for b in range(xs.size - 1):
+            if xs[b] - tol[0] <= x <= xs[b + 1] + tol[0]:
+                edges.append(((int(a), b), (int(a), b + 1)))
+    for b in np.flatnonzero(np.abs(xs - x) <= tol[0]):
+        for a in range(rr.size - 1):
+            if rr[a] - tol[1] <= y <= rr[a + 1] + tol[1]:
+                edges.append(((a, int(b)), (a + 1, int(b))))
+    return [e for e in edges if (z[e[0]] < 0.0) != (z[e[1]] < 0.0)]
+
+
+def resolved_zero_lines(xs, rr, z, significant) -> list[np.ndarray]:
+    """Pieces of the Delta = 0 contour of z(rr, xs) that the data resolve.
+
+    The contour (marching squares, linear interpolation between grid points, as
+    ``matplotlib.axes.Axes.contour``) puts every vertex on a grid edge between two
+    points of opposite sign. A vertex is resolved when at least one of those two
+    points is ``significant`` (|Delta| > 2 SE); a segment is kept when both its ends
+    are. Returns the kept polylines, each an (n, 2) array of (X_s, R_r), n >= 2; empty
+    when z has no sign change or none is resolved. ``xs``, ``rr``: ascending grid
+    coordinates; ``z``, ``significant``: shape (len(rr), len(xs)). Raises ValueError
+    on mismatched shapes.
+    """
+    xs, rr = np.asarray(xs, dtype=float), np.asarray(rr, dtype=float)
+    z = np.asarray(z, dtype=float)
+    significant = np.asarray(significant, dtype=bool)
+    if z.shape != (rr.size, xs.size) or significant.shape != z.shape:
+        raise ValueError(f"z and significant must have shape {(rr.size, xs.size)}, "
+                         f"got {z.shape} and {significant.shape}")
+    finite = z[np.isfinite(z)]
+    if z.shape[0] < 2 or z.shape[1] < 2 or not (finite.min() < 0.0 < finite.max()
+                                                if finite.size else False):
+        return []
+    fig = plt.figure()
+    try:
+        paths = fig.add_subplot().contour(xs, rr, np.ma.masked_invalid(z), levels=[0.0])
+        paths = paths.get_paths()
+    finally:
+        plt.close(fig)
+    tol = (1e-9 * max(float(np.ptp(xs)), 1.0), 1e-9 * max(float(np.ptp(rr)), 1.0))
+    lines: list[np.ndarray] = []
+    for path in paths:
+        if path.codes is None:
+            pieces = [path.vertices]
+        else:  # a MOVETO starts each line; CLOSEPOLY repeats its first vertex
+            starts = np.flatnonzero(path.codes == path.MOVETO)
+            pieces = np.split(path.vertices, starts[1:])
+        for vertices in pieces:
+            ok = []
+            for vertex in vertices:
+                edges = _crossed_edges(vertex, xs, rr, z, tol)
+                ok.append(any(significant[n] for edge in edges for n in edge))
+            run: list[np.ndarray] = []
+            for k in range(len(vertices)):
+                if ok[k]:
+                    run.append(vertices[k])
+                    continue
+                if len(run) >= 2:
+                    lines.append(np.array(run))
+                run = []
+            if len(run) >= 2:
+                lines.append(np.array(run))
+    return lines
+
+
 def _interior(x, y, z):
     """Drop the mono edges of the theory grid (X_s = 0, X_s = 1, R_r = 1): Delta is 0
     there up to round-off, whose sign would draw contours along the axes."""
@@ -218,10 +294,13 @@ def figure_1b(
         # valley, the contour closes along the axes around a valley that touches them.
         outside = np.where(verdict.is_mono.transpose("Rr", "Xs").values,
                            1e-9 * norm.vmax, delta)
-        sim = _zero_contour(ax, xs, rr, outside, colors=OKABE_ITO["black"],
-                            linestyles=":", linewidths=1.2)
+        resolved = resolved_zero_lines(xs, rr, outside,
+                                       verdict.significant.transpose("Rr", "Xs").values)
+        for line in resolved:
+            ax.plot(line[:, 0], line[:, 1], color=OKABE_ITO["black"], ls=":", lw=1.2)
         handles.append(Line2D([], [], color="k", ls=":", lw=1.2,
-                              label=r"$\Delta = 0$ DEM" + ("" if sim else " (no sign change)")))
+                              label=r"$\Delta = 0$ DEM" + (r" (beside $|\Delta| > 2$ SE)"
+                                                           if resolved else " (not resolved)")))
         for closure, (style, _) in THEORY_LINES.items():
             if closure not in theory.closure.values:
                 continue

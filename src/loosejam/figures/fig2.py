@@ -1,9 +1,11 @@
 """Figure 2 of the paper: the pair correlation p(r) (Eq. 14) at R_r = 0.85 across X_s.
 
 One panel per configured X_s (config ``simulation.save_positions``): p(r) against
-r/d_l, averaged over the seeds' packings, with the positions of the first three
-peaks (the paper's three neighbour layers) written on; the last panel is the third
-peak's position against X_s with the paper's 2.56 d_l and 2.65 d_l as reference lines.
+r/d_l, averaged over the seeds' packings, with the peak positions of the paper's
+three neighbour layers written on: the contact peak, both sub-peaks of the split
+second layer (near sqrt(3) and 2 d_l, each labelled in every panel where it is a
+maximum) and the third layer; the last panel is the third peak's position against
+X_s with the paper's 2.56 d_l and 2.65 d_l as reference lines.
 
 Data and drawing are separate: ``pair_correlation_panels`` turns packing datasets
 into one Dataset (p(r) per panel and its peaks) with the package's analysis
@@ -24,10 +26,16 @@ import xarray as xr
 from ..analysis import pair_correlation_of_positions, peak_positions
 from .style import COLUMN_WIDTH, FULL_WIDTH, LABELS, OKABE_ITO, PALETTE, house_style
 
-#: r/d_l windows of the three neighbour layers and the smoothing used in each (d_l):
-#: the contact peak is a near-delta at sigma_ij (no smoothing); the outer layers are
-#: broad and noisy at small N. In each window the highest maximum is the layer's peak.
-SHELLS = ((0.7, 1.3, 0.0), (1.5, 2.25, 0.03), (2.3, 3.05, 0.05))
+#: r/d_l windows of the peaks labelled and the smoothing used in each (d_l): the
+#: contact peak is a near-delta at sigma_ij (no smoothing); the outer layers are broad
+#: and noisy at small N. The second layer is split (jammed packings: sub-peaks at
+#: sqrt(3) and 2 sigma), and its two sub-peaks have windows of their own, cut at
+#: 1.85 d_l, so that every panel labels the same two features (one window for the
+#: whole layer labelled whichever sub-peak happened to be higher). In each window the
+#: highest maximum is the peak.
+SHELLS = ((0.7, 1.3, 0.0), (1.5, 1.85, 0.03), (1.85, 2.25, 0.03), (2.3, 3.05, 0.05))
+#: the names of the SHELLS windows (the ``shell`` coordinate of the panels' Dataset).
+SHELL_NAMES = ("contact", "second_sqrt3", "second_2", "third")
 #: the paper's third-peak positions (d_l): 2.65 (large spheres dominate the third
 #: layer) and 2.56 (small spheres in it).
 PAPER_THIRD_PEAK = (2.56, 2.65)
@@ -93,7 +101,8 @@ def pair_correlation_panels(
     datasets (with ``positions``, ``diameters``, ``box``) of its seeds; a panel without
     packings is NaN. ``r_max`` is lowered to half the shortest box edge (d_l) if
     needed. Returns a Dataset with ``p`` (panel, r), ``peak`` (panel, shell),
-    ``n_packings`` (panel) and coordinates ``Rr``, ``Xs`` on panel.
+    ``n_packings`` (panel) and coordinates ``Rr``, ``Xs`` on panel, ``shell`` =
+    ``SHELL_NAMES``.
     """
     if not panels:
         raise ValueError("panels must name at least one (R_r, X_s)")
@@ -119,7 +128,7 @@ def pair_correlation_panels(
         {"p": (("panel", "r"), np.array(curves)),
          "peak": (("panel", "shell"), np.array(peaks)),
          "n_packings": ("panel", np.array(counts))},
-        coords={"r": r, "shell": np.arange(1, len(SHELLS) + 1),
+        coords={"r": r, "shell": list(SHELL_NAMES),
                 "Rr": ("panel", [float(k[0]) for k in panels]),
                 "Xs": ("panel", [float(k[1]) for k in panels])},
         attrs={"r_max": r_max, "bin_width": bin_width},
@@ -158,7 +167,7 @@ def figure_2(data: xr.Dataset):
                 if not np.isfinite(pos):
                     continue
                 height = float(np.interp(pos, r, g))
-                colour = OKABE_ITO["vermillion"] if shell == 3 else "k"
+                colour = OKABE_ITO["vermillion"] if shell == "third" else "k"
                 if height > 0.85 * top:  # a clipped (contact) peak: label beside it
                     ax.text(pos + 0.06, 0.8 * top, f"{pos:.2f}", ha="left", va="center",
                             fontsize=6, color=colour)
@@ -177,7 +186,7 @@ def figure_2(data: xr.Dataset):
             ax.set_xlabel(LABELS["r"])
             ax.set_ylabel(LABELS["p"])
         ax = flat[n]
-        xs, third = data.Xs.values, data.peak.sel(shell=3).values
+        xs, third = data.Xs.values, data.peak.sel(shell="third").values
         order = np.argsort(xs)
         ax.plot(xs[order], third[order], "o-", color=OKABE_ITO["vermillion"], mfc="white",
                 label="DEM, third peak")
