@@ -5,7 +5,9 @@
 #   2. the DEM fan-out: one `jam` job per unique (R_r, X_s, seed); mono-equivalent
 #      points are simulated once per seed
 #   3. `aggregate`: results/phi_rcp.nc; `theory`: results/theory.nc on the same grid
-#   4. `figures`: Figures 1a, 1b, 2 and the valley verdict (figures/, in the report)
+#   4. `valley` (results/valley.nc) and `pair_correlation` (results/pair_correlation.nc):
+#      the analysis behind the figures; `figures`: Figures 1a, 1b, 2 and valley.csv,
+#      drawn from those datasets (figures/, in the report)
 #   5. rule all
 #   6. `accuracy` (not in all): what accuracy costs, results/accuracy_cost.nc + figure
 # Physics lives in the installed package (src/loosejam); scripts/ only call it.
@@ -142,11 +144,42 @@ def figure2_packings(wildcards):
             if wants_positions(config, float(row.Rr), float(row.Xs))]
 
 
+rule valley:
+    input:
+        f"{OUT}/phi_rcp.nc",
+    output:
+        f"{OUT}/valley.nc",
+    log:
+        f"{OUT}/logs/valley.log",
+    conda:
+        "envs/loosejam.yaml"
+    threads: 1
+    script:
+        "scripts/valley.py"
+
+
+rule pair_correlation:
+    input:
+        packings=figure2_packings,
+    output:
+        f"{OUT}/pair_correlation.nc",
+    params:
+        panels=figure2_panels(),
+    log:
+        f"{OUT}/logs/pair_correlation.log",
+    conda:
+        "envs/loosejam.yaml"
+    threads: 1
+    script:
+        "scripts/pair_correlation.py"
+
+
 rule figures:
     input:
         phi_rcp=f"{OUT}/phi_rcp.nc",
         theory=f"{OUT}/theory.nc",
-        packings=figure2_packings,
+        valley=f"{OUT}/valley.nc",
+        pair_correlation=f"{OUT}/pair_correlation.nc",
     output:
         fig1a_pdf=report(f"{FIGURES}/fig1a.pdf", caption="report/fig1a.rst",
                          category="Figures", subcategory="PDF"),
@@ -163,7 +196,6 @@ rule figures:
         valley=report(f"{FIGURES}/valley.csv", caption="report/valley.rst",
                       category="Valley verdict"),
     params:
-        panels=figure2_panels(),
         out_dir=lambda wildcards, output: os.path.dirname(output.valley),
     log:
         f"{OUT}/logs/figures.log",

@@ -8,6 +8,6 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821
     sys.stderr = log
     make_figures(
         snakemake.input.phi_rcp, snakemake.input.theory,  # noqa: F821
-        list(snakemake.input.packings), snakemake.params.panels,  # noqa: F821
+        snakemake.input.valley, snakemake.input.pair_correlation,  # noqa: F821
         snakemake.params.out_dir,  # noqa: F821
     )

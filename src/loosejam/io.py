@@ -133,6 +133,22 @@ VARIABLES: dict[str, dict[str, str]] = {
                              "Delta = 0 line (fitted closure)", "units": "1"},
     "theory_solve_seconds": {"long_name": "wall time of one theory solve on the grid",
                              "units": "s"},
+    # the valley verdict (results/valley.nc; loosejam.analysis.valley_dataset)
+    "n_seeds": {"long_name": "number of seeds with status ok", "units": "1"},
+    "t_stat": {"long_name": "Welch t statistic of the point's phi_J against the mono "
+               "packings'", "units": "1"},
+    "p_value": {"long_name": "two-sided Welch p-value, point against mono", "units": "1"},
+    "significant": {"long_name": "|Delta| > 2 SE (not mono-equivalent)", "units": "1"},
+    "is_mono": {"long_name": "the point is the mono packing (one diameter)", "units": "1"},
+    "phi_mono": {"long_name": "mean phi_J of the mono packings", "units": "1"},
+    # Figure 2's data (results/pair_correlation.nc; analysis.pair_correlation_panels)
+    "pair_correlation": {"long_name": "pair correlation p(r), Eq. 14, seed-averaged",
+                         "units": "1"},
+    "peak_position": {"long_name": "position of the highest maximum of p(r) in the "
+                      "shell's window", "units": "d_l"},
+    "n_packings": {"long_name": "number of packings averaged in the panel", "units": "1"},
+    "r": {"long_name": "centre distance r / d_l (bin centre)", "units": "d_l"},
+    "shell": {"long_name": "neighbour-shell window of the peak", "units": "1"},
 }
 
 

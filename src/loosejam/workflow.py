@@ -310,3 +310,69 @@ def aggregate_accuracy(config: Mapping[str, Any], files: list[str | Path],
         print(line, file=sys.stderr)
     print(f"accuracy: {len(files)} starts, {missing} runs missing", file=sys.stderr)
     return write_dataset(stats, path)
+
+
+# --------------------------------------------------------------------------------------
+# Analysis steps that feed the figures: results/valley.nc, results/pair_correlation.nc.
+# --------------------------------------------------------------------------------------
+
+
+def write_valley(phi_rcp_path: str | Path, path: str | Path) -> Path:
+    """The valley verdict of ``phi_rcp.nc`` (Welch tests, |Delta| > 2 SE) -> ``path``.
+
+    Writes ``loosejam.analysis.valley_dataset`` (netCDF4, atomically) and prints its
+    summary lines to stderr. Raises ValueError as ``valley_verdict`` (no mono point).
+    """
+    import xarray as xr
+
+    from .analysis import valley_dataset
+
+    with xr.open_dataset(phi_rcp_path) as f:
+        phi_rcp = f.load()
+    ds = valley_dataset(phi_rcp)
+    ds.attrs["title"] = "loosejam: the valley verdict per grid point"
+    print(ds.attrs["summary"], file=sys.stderr)
+    return write_dataset(ds, path)
+
+
+def _panel_packings(files) -> dict[tuple[float, float], list]:
+    """The packing files that hold positions, as datasets grouped by (R_r, X_s)."""
+    import xarray as xr
+
+    grouped: dict[tuple[float, float], list] = {}
+    for file in sorted(str(f) for f in files):
+        with xr.open_dataset(file) as ds:
+            if "positions" not in ds:
+                continue
+            key = (float(ds.Rr[0]), float(ds.Xs[0]))
+            grouped.setdefault(key, []).append(ds[["positions", "diameters", "box"]].load())
+    return grouped
+
+
+def write_pair_correlation(packing_files, panels, path: str | Path, r_max: float = 3.2,
+                           bin_width: float = 0.02) -> Path:
+    """Figure 2's data: seed-averaged p(r) (Eq. 14) and its peaks per panel -> ``path``.
+
+    ``panels``: one mapping per panel with ``size_ratio``, ``x_small`` (what the panel
+    shows) and ``packing`` = [R_r, X_s] of the simulated (canonical) point whose
+    packing files hold it (mono-equivalent points share the mono packings); files
+    without positions are skipped. r in units of each packing's d_l, ``r_max`` and
+    ``bin_width`` too. Writes ``loosejam.analysis.pair_correlation_panels`` (netCDF4,
+    atomically) and prints one line per panel to stderr. Raises ValueError as
+    ``pair_correlation_panels``.
+    """
+    from .analysis import pair_correlation_panels
+
+    points = [(float(p["size_ratio"]), float(p["x_small"])) for p in panels]
+    simulated = _panel_packings(packing_files)
+    packings = {point: simulated.get(tuple(float(v) for v in p["packing"]), [])
+                for point, p in zip(points, panels, strict=True)}
+    data = pair_correlation_panels(points, packings, r_max=r_max, bin_width=bin_width)
+    for k in range(data.sizes["panel"]):
+        peaks = ", ".join(f"{v:.3f}" for v in data.peak_position.values[k])
+        print(f"fig2: R_r = {points[k][0]:g}, X_s = {points[k][1]:g}: "
+              f"{int(data.n_packings[k])} packings, peaks at r/d_l = {peaks}", file=sys.stderr)
+    data.attrs.update(provenance_attrs(
+        "loosejam: pair correlation p(r) of the Figure 2 panels",
+        {"panels": [dict(p) for p in panels], "r_max": r_max, "bin_width": bin_width}))
+    return write_dataset(data, path)

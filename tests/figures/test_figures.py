@@ -1,5 +1,8 @@
 """Figures on synthetic datasets: non-empty files, byte-stable reruns, provenance, p(r)."""
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import matplotlib
@@ -10,21 +13,24 @@ import pytest
 import xarray as xr
 from PIL import Image
 
-from loosejam.analysis import valley_verdict
+from loosejam.analysis import (
+    SHELL_NAMES,
+    pair_correlation_panels,
+    seed_averaged_pair_correlation,
+    shell_peaks,
+    valley_verdict,
+)
 from loosejam.figures import (
     figure_1a,
     figure_1b,
     figure_2,
     make_figures,
-    pair_correlation_panels,
     provenance_from_attrs,
     save,
-    seed_averaged_pair_correlation,
-    shell_peaks,
     write_valley_csv,
 )
 from loosejam.figures.fig1 import resolved_zero_lines
-from loosejam.figures.fig2 import SHELL_NAMES
+from loosejam.workflow import write_pair_correlation, write_valley
 
 from .synthetic import (
     ATTRS,
@@ -107,7 +113,7 @@ def test_pair_correlation_is_in_units_of_the_packings_large_diameter():
     data = _fig2_data()
     # r_max lowered to half the box in d_l: fcc(3) has L = 3 sqrt(2) nn.
     assert data.attrs["r_max"] == pytest.approx(1.5 * np.sqrt(2.0), rel=1e-12)
-    first = data.peak.sel(shell="contact").values
+    first = data.peak_position.sel(shell="contact").values
     np.testing.assert_allclose(first, 1.0, atol=0.02)  # FCC contact shell at r = d_l
     assert bool(data.n_packings.values.tolist() == [2, 2])
 
@@ -145,7 +151,8 @@ def test_figure_2_writes_both_subpeak_labels_in_every_panel():
     curves = [_split_second_layer(r, 0.8, 1.2), _split_second_layer(r, 1.2, 0.8)]
     peaks = [shell_peaks(r, g) for g in curves]
     data = xr.Dataset(
-        {"p": (("panel", "r"), np.array(curves)), "peak": (("panel", "shell"), np.array(peaks)),
+        {"pair_correlation": (("panel", "r"), np.array(curves)),
+         "peak_position": (("panel", "shell"), np.array(peaks)),
          "n_packings": ("panel", [2, 2])},
         coords={"r": r, "shell": list(SHELL_NAMES), "Rr": ("panel", [0.85, 0.85]),
                 "Xs": ("panel", [0.05, 0.5])},
@@ -203,7 +210,8 @@ def test_figure_1b_draws_the_zero_line_around_the_significant_point_only():
     plt.close(fig)
 
 
-def test_make_figures_from_files(tmp_path, capsys):
+def _pipeline_datasets(tmp_path):
+    """The figures rule's inputs as the workflow's steps write them."""
     ds, theory = phi_rcp_dataset(), theory_dataset()
     ds.to_netcdf(tmp_path / "phi_rcp.nc")
     theory.to_netcdf(tmp_path / "theory.nc")
@@ -214,9 +222,61 @@ def test_make_figures_from_files(tmp_path, capsys):
         files.append(path)
     panels = [{"size_ratio": 0.85, "x_small": 0.05, "packing": [0.85, 0.05]},
               {"size_ratio": 0.85, "x_small": 0.0, "packing": [1.0, 0.0]}]
-    written = make_figures(tmp_path / "phi_rcp.nc", tmp_path / "theory.nc", files, panels,
-                           tmp_path / "figures", bin_width=0.05)
-    assert {p.name for p in written} == {"fig1a.pdf", "fig1a.png", "fig1b.pdf", "fig1b.png",
-                                         "fig2.pdf", "fig2.png", "valley.csv"}
+    write_valley(tmp_path / "phi_rcp.nc", tmp_path / "valley.nc")
+    write_pair_correlation(files, panels, tmp_path / "pair_correlation.nc", bin_width=0.05)
+    return [tmp_path / name for name in ("phi_rcp.nc", "theory.nc", "valley.nc",
+                                         "pair_correlation.nc")]
+
+
+def test_analysis_steps_write_the_datasets_the_figures_draw(tmp_path, capsys):
+    inputs = _pipeline_datasets(tmp_path)
     err = capsys.readouterr().err
     assert "min Delta" in err and "2 packings" in err and "0 packings" in err
+    with xr.open_dataset(inputs[2]) as verdict:
+        assert verdict.significant.dtype == bool and verdict.is_mono.dtype == bool
+        assert "min Delta" in verdict.attrs["summary"]
+        assert verdict.attrs["git_commit"] == ATTRS["git_commit"]
+        expected = valley_verdict(phi_rcp_dataset())
+        for name in ("delta", "delta_err", "t_stat", "p_value", "significant", "phi_mono"):
+            np.testing.assert_array_equal(verdict[name].values, expected[name].values)
+    with xr.open_dataset(inputs[3]) as data:
+        assert data.n_packings.values.tolist() == [2, 0]
+        assert list(data.shell.values) == list(SHELL_NAMES)
+        assert data.pair_correlation.attrs["long_name"] and data.r.attrs["units"] == "d_l"
+        np.testing.assert_allclose(data.peak_position.sel(shell="contact")[0], 1.0, atol=0.02)
+
+
+def test_make_figures_draws_the_datasets_byte_identically_to_in_memory(tmp_path):
+    inputs = _pipeline_datasets(tmp_path)
+    written = make_figures(*inputs, tmp_path / "figures")
+    assert {p.name for p in written} == {"fig1a.pdf", "fig1a.png", "fig1b.pdf", "fig1b.png",
+                                         "fig2.pdf", "fig2.png", "valley.csv"}
+    # the same figures drawn from the in-memory analysis: the files do not differ
+    ds, theory = phi_rcp_dataset(), theory_dataset()
+    packings = {(0.85, 0.05): [packing_dataset(0.85, 0.05, s) for s in (1, 2)]}
+    points = [(0.85, 0.05), (0.85, 0.0)]
+    data = pair_correlation_panels(points, packings, r_max=3.2, bin_width=0.05)
+    direct = tmp_path / "direct"
+    save(figure_2(data), direct / "fig2", PROVENANCE)
+    save(figure_1b(ds, theory, valley_verdict(ds), points), direct / "fig1b", PROVENANCE)
+    for name in ("fig2.pdf", "fig2.png", "fig1b.pdf", "fig1b.png"):
+        assert (direct / name).read_bytes() == (tmp_path / "figures" / name).read_bytes(), name
+
+
+def test_figures_never_import_the_engine_theory_or_analysis(tmp_path):
+    inputs = _pipeline_datasets(tmp_path)
+    code = (
+        "import sys\n"
+        "from loosejam.figures import make_figures, make_accuracy_figure\n"
+        f"make_figures(*{[str(p) for p in inputs]!r}, {str(tmp_path / 'out')!r})\n"
+        "bad = sorted(m for m in sys.modules if m.startswith(('loosejam.dem', "
+        "'loosejam.theory', 'loosejam.analysis', 'loosejam.jamming')) or m == 'numba')\n"
+        "assert not bad, bad\n"
+        "print('figures-only', len(sys.modules))\n"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=env, check=False, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "figures-only" in done.stdout
+    assert (tmp_path / "out" / "fig2.png").stat().st_size > 1000

@@ -10,7 +10,9 @@ Modules: ``contacts`` (Z, rattlers, isostaticity), ``order`` (Steinhardt Q6, cry
 fraction), ``pair_correlation`` (paper Eq. 14, Figure 2), ``observables`` (everything
 per packing in one dataclass), ``lattices`` (FCC, HCP, ideal gas for tests),
 ``valley`` (the verdict on Delta < 0 from the aggregate dataset: standard errors,
-Welch t-tests, seeds needed).
+Welch t-tests, seeds needed). Figure 2's p(r) panels and the valley verdict are
+computed here, by the workflow's ``pair_correlation`` and ``valley`` steps; the
+figures only draw the datasets they write.
 """
 
 from .contacts import (
@@ -39,13 +41,19 @@ from .order import (
     local_qlm,
 )
 from .pair_correlation import (
+    SHELL_NAMES,
+    SHELLS,
     cumulative_coordination,
+    largest_r_max,
     pair_correlation,
     pair_correlation_of_positions,
+    pair_correlation_panels,
     pair_counts,
     partial_pair_correlation,
     peak_positions,
+    seed_averaged_pair_correlation,
     shell_edges,
+    shell_peaks,
     shell_volumes,
 )
 from .valley import (
@@ -54,11 +62,14 @@ from .valley import (
     mono_equivalent,
     pooled_sd,
     seeds_for_3_sigma,
+    valley_dataset,
     valley_verdict,
     verdict_summary,
 )
 
 __all__ = [
+    "SHELLS",
+    "SHELL_NAMES",
     "PackingObservables",
     "ValleyMinimum",
     "backbone_contacts",
@@ -74,6 +85,7 @@ __all__ = [
     "hcp",
     "ideal_gas",
     "isostatic_excess",
+    "largest_r_max",
     "local_bond_order",
     "local_qlm",
     "mono_equivalent",
@@ -81,16 +93,20 @@ __all__ = [
     "packing_observables",
     "pair_correlation",
     "pair_correlation_of_positions",
+    "pair_correlation_panels",
     "pair_counts",
     "partial_pair_correlation",
     "peak_positions",
     "pooled_sd",
     "rattlers_per_species",
     "remove_rattlers",
+    "seed_averaged_pair_correlation",
     "seeds_for_3_sigma",
     "shell_edges",
+    "shell_peaks",
     "shell_volumes",
     "species_from_diameters",
+    "valley_dataset",
     "valley_verdict",
     "verdict_summary",
     "z_all",

@@ -11,6 +11,12 @@ b/r in the first bins). This is the usual radial distribution function g(r): an
 ideal gas of N points gives (N - 1)/N, a liquid tends to 1 at large r. Distances use
 the minimum image, so r_max must not exceed half the shortest box edge.
 
+Figure 2's data (``pair_correlation_panels``): per panel the p(r) pooled over the
+seeds' packings, each scaled to its own large diameter, and the positions of the
+contact peak, both sub-peaks of the split second layer (near sqrt(3) and 2) and the
+third layer; the workflow writes it to ``results/pair_correlation.nc`` and Figure 2
+only draws it.
+
 Pairs arrive as ``(i, j, rij)`` with i < j (each unordered pair once) and all pairs
 closer than r_max present; pairs farther than r_max are ignored. Lengths in d_l.
 The returned ``r`` are bin centres r + b/2; bin k covers [k b, (k + 1) b).
@@ -18,7 +24,10 @@ The returned ``r`` are bin centres r + b/2; bin k covers [k b, (k + 1) b).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+
 import numpy as np
+import xarray as xr
 from scipy.ndimage import gaussian_filter1d
 from scipy.signal import find_peaks
 
@@ -206,3 +215,110 @@ def pair_correlation_of_positions(positions, box, r_max: float, bin_width: float
         from loosejam.dem import pairs_within as pair_finder
     i, j, rij = pair_finder(positions, box_arr, r_max)
     return pair_correlation(i, j, rij, positions.shape[0], box_arr, r_max, bin_width)
+
+
+#: r/d_l windows of the peaks labelled and the smoothing used in each (d_l): the
+#: contact peak is a near-delta at sigma_ij (no smoothing); the outer layers are broad
+#: and noisy at small N. The second layer is split (jammed packings: sub-peaks at
+#: sqrt(3) and 2 sigma), and its two sub-peaks have windows of their own, cut at
+#: 1.85 d_l, so that every panel labels the same two features (one window for the
+#: whole layer labelled whichever sub-peak happened to be higher). In each window the
+#: highest maximum is the peak.
+SHELLS = ((0.7, 1.3, 0.0), (1.5, 1.85, 0.03), (1.85, 2.25, 0.03), (2.3, 3.05, 0.05))
+#: the names of the SHELLS windows (the ``shell`` coordinate of the panels' Dataset).
+SHELL_NAMES = ("contact", "second_sqrt3", "second_2", "third")
+
+
+def seed_averaged_pair_correlation(packings: Sequence[xr.Dataset], r_max: float,
+                                   bin_width: float) -> tuple[np.ndarray, np.ndarray]:
+    """p(r) of Eq. (14) pooled over packings, ``(r, g)`` with r in units of d_l.
+
+    Each packing is scaled to its own d_l = max(diameters); g is the pair-count
+    weighted mean sum_s w_s g_s / sum_s w_s with w_s = N_s^2/V_s (the pooled histogram
+    divided by the pooled ideal-gas count). Raises ValueError for no packings or an
+    r_max beyond half the shortest scaled box edge.
+    """
+    if not packings:
+        raise ValueError("packings must hold at least one packing dataset")
+    total, weight, r = None, 0.0, None
+    for ds in packings:
+        d_l = float(ds.diameters.max())
+        box = ds.box.values / d_l
+        r, g = pair_correlation_of_positions(ds.positions.values / d_l, box, r_max, bin_width)
+        w = ds.sizes["particle"] ** 2 / float(np.prod(box))
+        total = w * g if total is None else total + w * g
+        weight += w
+    return r, total / weight
+
+
+def largest_r_max(packings: Sequence[xr.Dataset], r_max: float) -> float:
+    """min(r_max, half the shortest box edge in units of d_l over the packings)."""
+    half = [0.5 * float(ds.box.min()) / float(ds.diameters.max()) for ds in packings]
+    return float(min([r_max, *half]))
+
+
+def shell_peaks(r, g, shells=SHELLS, min_prominence: float = 0.02) -> np.ndarray:
+    """Position of the highest maximum of p(r) in each shell window (d_l), NaN if none.
+
+    Peaks come from :func:`peak_positions` (parabolic refinement) on the part of
+    (r, g) inside the window, smoothed as the window says.
+    """
+    r, g = np.asarray(r, float), np.asarray(g, float)
+    out = np.full(len(shells), np.nan)
+    for k, (lo, hi, smoothing) in enumerate(shells):
+        inside = (r >= lo) & (r <= hi)
+        if inside.sum() < 5:
+            continue
+        found = peak_positions(r[inside], g[inside], n_peaks=20, smoothing=smoothing,
+                               min_prominence=min_prominence)
+        found = found[np.isfinite(found)]
+        if found.size:
+            out[k] = found[np.argmax(np.interp(found, r[inside], g[inside]))]
+    return out
+
+
+def pair_correlation_panels(
+    panels: Sequence[tuple[float, float]],
+    packings: Mapping[tuple[float, float], Sequence[xr.Dataset]],
+    r_max: float = 3.2,
+    bin_width: float = 0.02,
+) -> xr.Dataset:
+    """Seed-averaged p(r) and its peaks (``SHELLS``) for each Figure 2 panel.
+
+    ``panels``: (R_r, X_s) of each panel in order; ``packings``: panel -> the packing
+    datasets (with ``positions``, ``diameters``, ``box``) of its seeds; a panel without
+    packings is NaN. ``r_max`` is lowered to half the shortest box edge (d_l) if
+    needed. Returns a Dataset with ``pair_correlation`` (panel, r), ``peak_position``
+    (panel, shell),
+    ``n_packings`` (panel) and coordinates ``Rr``, ``Xs`` on panel, ``shell`` =
+    ``SHELL_NAMES``.
+    """
+    if not panels:
+        raise ValueError("panels must name at least one (R_r, X_s)")
+    available = [ds for key in panels for ds in packings.get(tuple(key), ())]
+    r_max = largest_r_max(available, r_max) if available else r_max
+    r = None
+    curves, peaks, counts = [], [], []
+    for key in panels:
+        group = list(packings.get(tuple(key), ()))
+        counts.append(len(group))
+        if group:
+            r, g = seed_averaged_pair_correlation(group, r_max, bin_width)
+            curves.append(g)
+            peaks.append(shell_peaks(r, g))
+        else:
+            curves.append(None)
+            peaks.append(np.full(len(SHELLS), np.nan))
+    if r is None:
+        n_bins = int(np.floor(r_max / bin_width + 1e-9))
+        r = bin_width * (np.arange(n_bins) + 0.5)
+    curves = [np.full(r.size, np.nan) if c is None else c for c in curves]
+    return xr.Dataset(
+        {"pair_correlation": (("panel", "r"), np.array(curves)),
+         "peak_position": (("panel", "shell"), np.array(peaks)),
+         "n_packings": ("panel", np.array(counts))},
+        coords={"r": r, "shell": list(SHELL_NAMES),
+                "Rr": ("panel", [float(k[0]) for k in panels]),
+                "Xs": ("panel", [float(k[1]) for k in panels])},
+        attrs={"r_max": r_max, "bin_width": bin_width},
+    )

@@ -14,6 +14,9 @@ standard deviation of 1.3e-4 (five seeds). This module turns the aggregate datas
 Mono-equivalent points (R_r = 1, X_s = 0 or 1, or compositions that round to one
 species) are the mono packings themselves: Delta = 0, t and p NaN, not significant.
 All quantities are dimensionless. Pure functions: datasets in, datasets out.
+``valley_dataset`` is what the workflow's ``valley`` step writes to
+``results/valley.nc`` (the verdict and its summary lines); Figure 1b and
+``valley.csv`` are drawn from that file.
 """
 
 from __future__ import annotations
@@ -204,3 +207,18 @@ def verdict_summary(verdict: xr.Dataset) -> str:
     else:
         lines.append("measured per-seed s.d.: undefined (fewer than 2 seeds at every point)")
     return "\n".join(lines)
+
+
+def valley_dataset(phi_rcp: xr.Dataset) -> xr.Dataset:
+    """The verdict of :func:`valley_verdict` with its :func:`verdict_summary` lines.
+
+    Returns the verdict Dataset (same variables) with the global attributes
+    ``summary`` (the lines joined by newlines), ``paper_depth`` and ``paper_sd``, and
+    the aggregate's provenance (``git_commit``, ``config_json``, ``n_particles``, ...)
+    carried over. Raises as :func:`valley_verdict`.
+    """
+    verdict = valley_verdict(phi_rcp)
+    verdict.attrs.update(phi_rcp.attrs)
+    verdict.attrs.update({"summary": verdict_summary(verdict), "paper_depth": PAPER_DEPTH,
+                          "paper_sd": PAPER_SD})
+    return verdict

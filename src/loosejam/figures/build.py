@@ -1,75 +1,55 @@
-"""Everything the ``figures`` rule makes, from the files it is given.
+"""Everything the ``figures`` rule makes, from the datasets it is given.
 
-``make_figures`` opens ``phi_rcp.nc``, ``theory.nc`` and the packings with positions,
-computes the valley verdict and the Figure 2 pair correlations, and writes
-fig1a/fig1b/fig2 (.pdf and .png) and valley.csv under one output folder.
+``make_figures`` opens ``phi_rcp.nc``, ``theory.nc``, ``valley.nc`` (the verdict, from
+the workflow's ``valley`` step) and ``pair_correlation.nc`` (Figure 2's p(r) and peaks,
+from its ``pair_correlation`` step) and writes fig1a/fig1b/fig2 (.pdf and .png) and
+valley.csv under one output folder. Nothing is computed here but the drawing.
 """
 
 from __future__ import annotations
 
-import sys
-from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import xarray as xr
 
-from ..analysis import valley_verdict, verdict_summary
 from .fig1 import figure_1a, figure_1b
-from .fig2 import figure_2, pair_correlation_panels
+from .fig2 import figure_2
 from .style import provenance_from_attrs, save
 from .valley_table import write_valley_csv
 
 
-def _load_packings(files: Sequence[str | Path]) -> dict[tuple[float, float], list[xr.Dataset]]:
-    grouped: dict[tuple[float, float], list[xr.Dataset]] = {}
-    for file in sorted(str(f) for f in files):
-        with xr.open_dataset(file) as ds:
-            if "positions" not in ds:
-                continue
-            key = (float(ds.Rr[0]), float(ds.Xs[0]))
-            grouped.setdefault(key, []).append(ds[["positions", "diameters", "box"]].load())
-    return grouped
+def _load(path: str | Path) -> xr.Dataset:
+    with xr.open_dataset(path) as f:
+        return f.load()
 
 
 def make_figures(
     phi_rcp_path: str | Path,
     theory_path: str | Path,
-    packing_files: Sequence[str | Path],
-    figure2_panels: Sequence[Mapping[str, float]],
+    valley_path: str | Path,
+    pair_correlation_path: str | Path,
     out_dir: str | Path,
-    r_max: float = 3.2,
-    bin_width: float = 0.02,
 ) -> list[Path]:
     """Write fig1a, fig1b, fig2 (.pdf, .png) and valley.csv into ``out_dir``.
 
-    ``figure2_panels``: one mapping per panel with ``size_ratio``, ``x_small`` (what
-    the panel shows) and ``packing`` = [R_r, X_s] of the simulated (canonical) point
-    whose packing files hold it (mono-equivalent points share the mono packings).
-    Prints the valley summary to stderr. Returns the written paths.
+    ``valley_path``: ``loosejam.analysis.valley_dataset`` as written by
+    ``loosejam.workflow.write_valley`` (its ``summary`` attribute heads valley.csv);
+    ``pair_correlation_path``: ``loosejam.analysis.pair_correlation_panels`` as written
+    by ``loosejam.workflow.write_pair_correlation`` (its panels are Figure 1b's orange
+    circles). Provenance of every file: the attributes of ``phi_rcp.nc``. Returns the
+    written paths. Raises ValueError if phi_rcp.nc lacks the provenance attributes.
     """
     out = Path(out_dir)
-    with xr.open_dataset(phi_rcp_path) as f:
-        phi_rcp = f.load()
-    with xr.open_dataset(theory_path) as f:
-        theory = f.load()
+    phi_rcp, theory = _load(phi_rcp_path), _load(theory_path)
+    verdict, pair_correlation = _load(valley_path), _load(pair_correlation_path)
     provenance = provenance_from_attrs(phi_rcp.attrs)
-    verdict = valley_verdict(phi_rcp)
-    summary = verdict_summary(verdict)
-    print(summary, file=sys.stderr)
-    written = [write_valley_csv(verdict, out / "valley.csv", provenance, summary)]
-    points = [(float(p["size_ratio"]), float(p["x_small"])) for p in figure2_panels]
+    written = [write_valley_csv(verdict, out / "valley.csv", provenance,
+                                str(verdict.attrs.get("summary", "")))]
+    points = [(float(rr), float(xs)) for rr, xs in zip(pair_correlation.Rr.values,
+                                                       pair_correlation.Xs.values, strict=True)]
     written += save(figure_1a(phi_rcp, theory), out / "fig1a", provenance)
     written += save(figure_1b(phi_rcp, theory, verdict, points), out / "fig1b", provenance)
-    simulated = _load_packings(packing_files)
-    packings = {(float(p["size_ratio"]), float(p["x_small"])):
-                simulated.get(tuple(float(v) for v in p["packing"]), [])
-                for p in figure2_panels}
-    data = pair_correlation_panels(points, packings, r_max=r_max, bin_width=bin_width)
-    for k in range(data.sizes["panel"]):
-        peaks = ", ".join(f"{v:.3f}" for v in data.peak.values[k])
-        print(f"fig2: R_r = {points[k][0]:g}, X_s = {points[k][1]:g}: "
-              f"{int(data.n_packings[k])} packings, peaks at r/d_l = {peaks}", file=sys.stderr)
-    written += save(figure_2(data), out / "fig2", provenance)
+    written += save(figure_2(pair_correlation), out / "fig2", provenance)
     return written
 
 
@@ -77,6 +57,5 @@ def make_accuracy_figure(accuracy_path: str | Path, stem: str | Path) -> list[Pa
     """Write ``stem``.pdf/.png: the accuracy-cost figure of results/accuracy_cost.nc."""
     from .accuracy import figure_accuracy_cost
 
-    with xr.open_dataset(accuracy_path) as f:
-        stats = f.load()
+    stats = _load(accuracy_path)
     return save(figure_accuracy_cost(stats), stem, provenance_from_attrs(stats.attrs))
