@@ -1,4 +1,4 @@
-"""Benchmark: ``python -m loosejam.dem.bench`` prints name=value lines.
+"""Benchmark of the DEM engine: ``python -m loosejam.bench.dem`` prints name=value lines.
 
 Standard system (the issue's): N = 5000 spheres, diameters 1.0 (first half) and 0.85
 (second half), periodic cube at phi = 0.66, positions ``rng.random((N, 3)) * L`` with
@@ -26,9 +26,9 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from loosejam.bench.handwritten import fire_hertz_handwritten
 from loosejam.dem.dynamics import run_dynamics
 from loosejam.dem.fire import minimise, prepare_cache
-from loosejam.dem.handwritten import fire_hertz_handwritten
 from loosejam.dem.neighbours import build_list
 from loosejam.dem.scene import Scene
 from loosejam.dem.state import State, random_state
@@ -84,12 +84,9 @@ def _run_handwritten(state: State, scene: Scene, steps: int) -> int:
     cache, rebuild_first = prepare_cache(state, scene.skin)
     v = np.zeros((state.n, 3))
     f = np.zeros((state.n, 3))
-    cache.idx, cache.rows, n_rebuilds, _ = fire_hertz_handwritten(
-        *cache.kernel_arrays(v, f),
-        scene.fire.constants(),
-        int(steps),
-        rebuild_first,
-    )
+    nl, n_rebuilds, _ = fire_hertz_handwritten(cache.arrays(), v, f, scene.fire.constants(),
+                                               int(steps), rebuild_first)
+    cache.adopt(nl)
     cache.store(state.positions)
     return int(n_rebuilds)
 
@@ -122,7 +119,7 @@ def time_dynamics(start: State, scene: Scene, steps: int, repeats: int) -> float
 def main(argv: Sequence[str] | None = None) -> None:
     """Run the benchmark (see the module docstring); options --n --phi --steps --skin."""
     p = argparse.ArgumentParser(
-        prog="python -m loosejam.dem.bench",
+        prog="python -m loosejam.bench.dem",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

@@ -2,10 +2,12 @@
 
 Same algorithm, blocking, fusion and numerics as
 :func:`loosejam.dem.fire.fire_kernel` (flat pair list, update fused into the force
-pass when the speed bound allows), but with the Hertz law written out and no effect
-hooks at all; the benchmark compares the
-scene-assembled kernel against it (``python -m loosejam.dem.bench --compare``). Not
-used by the engine. Keep it in step with ``fire.py`` / ``forces.py`` by hand.
+pass when the speed bound allows, the engine's one rebuild step
+:func:`loosejam.dem.neighbours.rebuild_list`), but with the Hertz law written out and
+no effect hooks at all; the benchmark (:mod:`loosejam.bench.dem`) compares the
+scene-assembled kernel against it. Not used by the engine. Keep it in step with
+``dem/fire.py`` / ``dem/forces.py`` by hand; a test checks that both give the same
+trajectory bit for bit.
 """
 
 from __future__ import annotations
@@ -13,9 +15,22 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from loosejam.dem.fire import _max_growth, may_fuse
-from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, R_FLOOR, Update, update_range
-from loosejam.dem.neighbours import largest_displacements, needs_rebuild, pair_rows, rebuild
+from loosejam.dem.fire import may_fuse
+from loosejam.dem.forces import (
+    BUF_PAD,
+    NO_UPDATE,
+    PAIR_BLOCK,
+    R_FLOOR,
+    PassSums,
+    Update,
+    update_range,
+)
+from loosejam.dem.neighbours import (
+    Displacements,
+    displacements_since_build,
+    must_rebuild,
+    rebuild_list,
+)
 
 __all__ = ["fire_hertz_handwritten"]
 
@@ -118,31 +133,28 @@ def _hertz_forces(x, d, v, f, xref, rows, idx, m, box, buf, upd):
         ff += f2
         vv += vx * vx + vy * vy + vz * vz
         fmax2 = max(fmax2, f2)
-    return energy, fsum, ncont, p_fv, ff, vv, fmax2, a1, a2, v2max
+    return PassSums(energy, fsum, ncont, p_fv, ff, vv, fmax2, a1, a2, v2max)
+
+
+@njit(cache=True, error_model="numpy")
+def _hertz_forces_of(nl, v, f, buf, upd):
+    return _hertz_forces(nl.x, nl.d, v, f, nl.xref, nl.rows, nl.idx, nl.start[nl.x.shape[0]],
+                         nl.box, buf, upd)
 
 
 @njit(cache=True)
-def fire_hertz_handwritten(
-    x, d, v, f, xref, dref, perm, start, idx, rows, box, skin, fc, max_steps, rebuild_first
-):
-    """FIRE 2.0 with tolerances 0 for max_steps steps; returns (idx, rows, rebuilds,
-    energy)."""
-    n = x.shape[0]
+def fire_hertz_handwritten(nl, v, f, fc, max_steps, rebuild_first):
+    """FIRE 2.0 with tolerances 0 for max_steps steps on the record ``nl`` (a
+    :class:`~loosejam.dem.neighbours.VerletArrays`); returns (nl, rebuilds, energy)."""
+    n = nl.x.shape[0]
     n_rebuilds = 0
-    growth = _max_growth(d, dref)
-    a1, a2 = largest_displacements(x, xref)
-    if rebuild_first or needs_rebuild(a1, a2, growth, skin):
-        idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-        rows = pair_rows(start, idx, rows)
-        n_rebuilds += 1
-        growth = 0.0
-        a1 = a2 = 0.0
+    disp = displacements_since_build(nl)
+    if rebuild_first or must_rebuild(disp, nl.skin):
+        nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
     v[:, :] = 0.0
     f[:, :] = 0.0
     buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
-    energy, _, _, pfv, ff, vv, fmax2, _, _, _ = _hertz_forces(
-        x, d, v, f, xref, rows, idx, start[n], box, buf, NO_UPDATE
-    )
+    sums = _hertz_forces_of(nl, v, f, buf, NO_UPDATE)
     dt = fc.dt_start
     alpha = fc.alpha_start
     n_pos = 0
@@ -150,8 +162,8 @@ def fire_hertz_handwritten(
     dt_prev = 0.0
     vmax = 0.0
     for step in range(max_steps):
-        fmax = np.sqrt(fmax2)
-        if pfv > 0.0:
+        fmax = np.sqrt(sums.fmax2)
+        if sums.p_fv > 0.0:
             n_pos += 1
             n_neg = 0
             if n_pos > fc.n_delay:
@@ -168,6 +180,7 @@ def fire_hertz_handwritten(
                     dt *= fc.f_dec
                 alpha = fc.alpha_start
             reset = True
+        pfv, ff, vv = sums.p_fv, sums.ff, sums.vv
         fnorm = np.sqrt(ff)
         inv_fnorm = 1.0 / fnorm if fnorm > 0.0 else 0.0
         if reset:
@@ -185,31 +198,19 @@ def fire_hertz_handwritten(
         back = 0.5 * dt_prev if reset else 0.0
         upd = Update(True, back, 0.0 if reset else 1.0, 1.0 - alpha, alpha * vpost * inv_fnorm, dte)
         dt_prev = dte
-        if may_fuse(a1, a2, back * vmax + dte * vb, growth, skin):
-            energy, _, _, pfv, ff, vv, fmax2, a1, a2, v2max = _hertz_forces(
-                x, d, v, f, xref, rows, idx, start[n], box, buf, upd
-            )
-            vmax = np.sqrt(v2max)
-            if needs_rebuild(a1, a2, growth, skin):
-                idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-                rows = pair_rows(start, idx, rows)
-                n_rebuilds += 1
-                growth = 0.0
-                a1 = a2 = 0.0
+        if may_fuse(disp, back * vmax + dte * vb, nl.skin):
+            sums = _hertz_forces_of(nl, v, f, buf, upd)
+            vmax = np.sqrt(sums.v2max)
+            disp = Displacements(sums.a1, sums.a2, disp.growth)
+            if must_rebuild(disp, nl.skin):
+                nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
                 f[:, :] = 0.0
-                energy, _, _, pfv, ff, vv, fmax2, _, _, _ = _hertz_forces(
-                    x, d, v, f, xref, rows, idx, start[n], box, buf, NO_UPDATE
-                )
+                sums = _hertz_forces_of(nl, v, f, buf, NO_UPDATE)
         else:
-            a1, a2, v2max = update_range(0, n, x, v, f, xref, upd, 0.0, 0.0, 0.0)
+            a1, a2, v2max = update_range(0, n, nl.x, v, f, nl.xref, upd, 0.0, 0.0, 0.0)
             vmax = np.sqrt(v2max)
-            if needs_rebuild(a1, a2, growth, skin):
-                idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-                rows = pair_rows(start, idx, rows)
-                n_rebuilds += 1
-                growth = 0.0
-                a1 = a2 = 0.0
-            energy, _, _, pfv, ff, vv, fmax2, _, _, _ = _hertz_forces(
-                x, d, v, f, xref, rows, idx, start[n], box, buf, NO_UPDATE
-            )
-    return idx, rows, n_rebuilds, energy
+            disp = Displacements(a1, a2, disp.growth)
+            if must_rebuild(disp, nl.skin):
+                nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
+            sums = _hertz_forces_of(nl, v, f, buf, NO_UPDATE)
+    return nl, n_rebuilds, sums.energy

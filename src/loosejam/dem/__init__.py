@@ -16,7 +16,9 @@ Abstractions, one module each:
 * :mod:`~loosejam.dem.forces`: :func:`evaluate` (energy, forces, stress, pressure).
 * :mod:`~loosejam.dem.fire`: :func:`minimise` (FIRE 2.0, whole loop compiled).
 * :mod:`~loosejam.dem.dynamics`: :func:`run_dynamics` (velocity Verlet + effects).
-* :mod:`~loosejam.dem.bench`: ``python -m loosejam.dem.bench``.
+
+The benchmark and its hand-written reference kernel live outside the engine, in
+:mod:`loosejam.bench.dem` and :mod:`loosejam.bench.handwritten`.
 
 Units: d_l = 1, eps = 1, m = 1, t0 = sqrt(m d_l^2 / eps); float64 throughout.
 

@@ -16,13 +16,13 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from loosejam.dem.fire import _max_growth, prepare_cache
-from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, evaluate_sorted, force_pass
+from loosejam.dem.fire import prepare_cache
+from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, evaluate_sorted, forces_of
 from loosejam.dem.neighbours import (
-    largest_displacements,
-    needs_rebuild,
-    pair_rows,
-    rebuild,
+    Displacements,
+    displacements_since_build,
+    must_rebuild,
+    rebuild_list,
     top_two,
 )
 from loosejam.dem.scene import Scene
@@ -32,41 +32,22 @@ __all__ = ["DynamicsResult", "dynamics_kernel", "run_dynamics"]
 
 
 @njit(cache=True)
-def dynamics_kernel(
-    x,
-    d,
-    v,
-    f,
-    xref,
-    dref,
-    perm,
-    start,
-    idx,
-    rows,
-    box,
-    skin,
-    law,
-    effects,
-    dt,
-    n_steps,
-    rebuild_first,
-):
-    """Run n_steps of velocity Verlet on cell-sorted arrays (v permuted with x).
+def dynamics_kernel(nl, v, f, law, effects, dt, n_steps, rebuild_first):
+    """Run n_steps of velocity Verlet on the cell-sorted record ``nl`` (a
+    :class:`~loosejam.dem.neighbours.VerletArrays`; v, f (N, 3) in its order).
 
-    Returns (idx, rows, rebuilds, potential energy, kinetic energy).
+    Returns (nl, rebuilds, potential energy, kinetic energy); nl's idx and rows may be
+    reallocated by a rebuild.
     """
+    x, xref = nl.x, nl.xref
     n = x.shape[0]
     n_rebuilds = 0
-    growth = _max_growth(d, dref)
-    a1, a2 = largest_displacements(x, xref)
-    if rebuild_first or needs_rebuild(a1, a2, growth, skin):
-        idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-        rows = pair_rows(start, idx, rows)
-        n_rebuilds += 1
-        growth = 0.0
+    disp = displacements_since_build(nl)
+    if rebuild_first or must_rebuild(disp, nl.skin):
+        nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
     f[:, :] = 0.0
     buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
-    energy = force_pass(x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE)[0]
+    energy = forces_of(nl, v, f, law, effects, buf, NO_UPDATE).energy
     for step in range(n_steps):
         kick = 0.5 * dt if step == 0 else dt
         a1 = 0.0
@@ -87,14 +68,10 @@ def dynamics_kernel(
             uy = py - xref[i, 1]
             uz = pz - xref[i, 2]
             a1, a2 = top_two(ux * ux + uy * uy + uz * uz, a1, a2)
-        if needs_rebuild(a1, a2, growth, skin):
-            idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-            rows = pair_rows(start, idx, rows)
-            n_rebuilds += 1
-            growth = 0.0
-        energy = force_pass(
-            x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE
-        )[0]
+        disp = Displacements(a1, a2, disp.growth)
+        if must_rebuild(disp, nl.skin):
+            nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
+        energy = forces_of(nl, v, f, law, effects, buf, NO_UPDATE).energy
     ekin = 0.0
     if n_steps > 0:
         for i in range(n):
@@ -105,7 +82,7 @@ def dynamics_kernel(
         for i in range(n):
             for a in range(3):
                 ekin += 0.5 * v[i, a] * v[i, a]
-    return idx, rows, n_rebuilds, energy, ekin
+    return nl, n_rebuilds, energy, ekin
 
 
 @dataclass(frozen=True)
@@ -140,14 +117,9 @@ def run_dynamics(state: State, scene: Scene, *, n_steps: int, dt: float) -> Dyna
     v = np.ascontiguousarray(state.velocities[cache.perm])
     f = np.zeros((state.n, 3))
     law = scene.law_record()
-    cache.idx, cache.rows, n_rebuilds, _, ekin = dynamics_kernel(
-        *cache.kernel_arrays(v, f),
-        law,
-        scene.effect_records(),
-        float(dt),
-        int(n_steps),
-        rebuild_first,
-    )
+    nl, n_rebuilds, _, ekin = dynamics_kernel(cache.arrays(), v, f, law, scene.effect_records(),
+                                              float(dt), int(n_steps), rebuild_first)
+    cache.adopt(nl)
     cache.store(state.positions)
     state.velocities[cache.perm] = v
     state._neighbours = cache

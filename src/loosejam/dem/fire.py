@@ -36,6 +36,7 @@ particle < energy_tol (default 1e-16: the packing is unjammed). m = 1.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -46,85 +47,101 @@ from loosejam.dem.forces import (
     PAIR_BLOCK,
     Update,
     evaluate_sorted,
-    force_pass,
+    forces_of,
     update_range,
 )
 from loosejam.dem.neighbours import (
+    Displacements,
     NeighbourCache,
-    largest_displacements,
-    needs_rebuild,
-    pair_rows,
-    rebuild,
+    displacements_since_build,
+    must_rebuild,
+    rebuild_list,
 )
 from loosejam.dem.scene import Scene
 from loosejam.dem.state import State, check_box_fits
 
-__all__ = ["MinimiseResult", "fire_kernel", "minimise", "prepare_cache"]
+__all__ = [
+    "STOP_ENERGY",
+    "STOP_FORCE",
+    "STOP_MAX_STEPS",
+    "STOP_REASONS",
+    "STOP_UPHILL",
+    "FireOutcome",
+    "FireStop",
+    "MinimiseResult",
+    "fire_kernel",
+    "minimise",
+    "prepare_cache",
+]
 
-REASONS = ("max_steps", "force", "energy", "uphill")
+# Why the kernel stopped (module-level integers: numba folds them into the kernel).
+#: the step budget ``max_steps`` is spent (not converged).
+STOP_MAX_STEPS = 0
+#: max |F_i| fell below the force tolerance (converged, jammed or not).
+STOP_FORCE = 1
+#: the energy per particle fell below ``energy_tol`` (converged: unjammed).
+STOP_ENERGY = 2
+#: more than ``max_uphill`` consecutive steps with P = F.v <= 0 (not converged).
+STOP_UPHILL = 3
+#: stop code -> the name ``MinimiseResult.reason`` reports.
+STOP_REASONS = {STOP_MAX_STEPS: "max_steps", STOP_FORCE: "force", STOP_ENERGY: "energy",
+                STOP_UPHILL: "uphill"}
+
+
+class FireStop(NamedTuple):
+    """When :func:`fire_kernel` stops: after ``max_steps`` iterations, when max |F_i| <
+    ``force_tol`` (times the mean contact force if ``relative``), or when the energy
+    per particle < ``energy_tol`` (eps)."""
+
+    max_steps: int
+    force_tol: float
+    relative: bool
+    energy_tol: float
+
+
+class FireOutcome(NamedTuple):
+    """What :func:`fire_kernel` returns besides the list: iterations, force
+    evaluations, Verlet rebuilds, the stop code (``STOP_*``), and of the last force
+    pass the energy (eps), sum of contact force magnitudes, contacts and max |F_i|^2."""
+
+    steps: int
+    force_evaluations: int
+    n_rebuilds: int
+    reason: int
+    energy: float
+    fsum: float
+    ncont: int
+    fmax2: float
 
 
 @njit(cache=True)
-def _max_growth(d, dref):
-    g = 0.0
-    for i in range(d.shape[0]):
-        g = max(g, d[i] - dref[i])
-    return g
-
-
-@njit(cache=True)
-def may_fuse(a1, a2, bound, growth, skin):
+def may_fuse(disp, bound, skin):
     """Whether a step that moves no particle further than ``bound`` surely keeps the
-    list valid (then the update can run inside the force pass); a1 >= a2 are the
-    squared two largest displacements before the step. The 1e-9 margin absorbs
-    round-off in the speed bound; the exact rule is checked after the pass anyway."""
-    return np.sqrt(a1) + np.sqrt(a2) + 2.0 * bound * (1.0 + 1e-9) + growth < skin
+    list valid (then the update can run inside the force pass); ``disp`` holds the
+    squared two largest displacements a1 >= a2 before the step and the growth. The
+    1e-9 margin absorbs round-off in the speed bound; the exact rule is checked after
+    the pass anyway."""
+    return np.sqrt(disp.a1) + np.sqrt(disp.a2) + 2.0 * bound * (1.0 + 1e-9) + disp.growth < skin
 
 
 @njit(cache=True)
-def fire_kernel(
-    x,
-    d,
-    v,
-    f,
-    xref,
-    dref,
-    perm,
-    start,
-    idx,
-    rows,
-    box,
-    skin,
-    law,
-    effects,
-    fc,
-    max_steps,
-    force_tol,
-    relative,
-    energy_tol,
-    rebuild_first,
-):
-    """Run FIRE 2.0 on cell-sorted arrays; see the module docstring.
+def fire_kernel(nl, v, f, law, effects, fc, stop, rebuild_first):
+    """Run FIRE 2.0 on the cell-sorted record ``nl`` (a
+    :class:`~loosejam.dem.neighbours.VerletArrays`); see the module docstring.
 
-    Returns (idx, rows, steps, force evaluations, rebuilds, reason code, energy,
-    sum |F_ij|, contacts, max |F_i|^2); idx and rows may be reallocated by a rebuild.
+    v, f: (N, 3) work arrays in sorted order; ``fc``: ``FireParams.constants()``;
+    ``stop``: :class:`FireStop`. Returns (nl, :class:`FireOutcome`); nl's idx and rows
+    may be reallocated by a rebuild.
     """
-    n = x.shape[0]
+    n = nl.x.shape[0]
     n_rebuilds = 0
-    growth = _max_growth(d, dref)
-    a1, a2 = largest_displacements(x, xref)
-    if rebuild_first or needs_rebuild(a1, a2, growth, skin):
-        idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-        rows = pair_rows(start, idx, rows)
-        n_rebuilds += 1
-        growth = 0.0
-        a1 = a2 = 0.0
+    disp = displacements_since_build(nl)
+    if rebuild_first or must_rebuild(disp, nl.skin):
+        nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
     v[:, :] = 0.0
     f[:, :] = 0.0
     buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
-    energy, fsum, ncont, pfv, ff, vv, fmax2, _, _, _ = force_pass(
-        x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE
-    )
+    sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
     n_eval = 1
     dt = fc.dt_start
     alpha = fc.alpha_start
@@ -132,24 +149,24 @@ def fire_kernel(
     n_neg = 0
     dt_prev = 0.0
     vmax = 0.0
-    reason = 0
+    reason = STOP_MAX_STEPS
     step = 0
     inv_n = 1.0 / n
     while True:
-        if energy * inv_n < energy_tol:
-            reason = 2
+        if sums.energy * inv_n < stop.energy_tol:
+            reason = STOP_ENERGY
             break
-        if relative:
-            threshold = force_tol * fsum / ncont if ncont > 0 else 0.0
+        if stop.relative:
+            threshold = stop.force_tol * sums.fsum / sums.ncont if sums.ncont > 0 else 0.0
         else:
-            threshold = force_tol
-        fmax = np.sqrt(fmax2)
+            threshold = stop.force_tol
+        fmax = np.sqrt(sums.fmax2)
         if fmax < threshold:
-            reason = 1
+            reason = STOP_FORCE
             break
-        if step >= max_steps:
+        if step >= stop.max_steps:
             break
-        if pfv > 0.0:
+        if sums.p_fv > 0.0:
             n_pos += 1
             n_neg = 0
             if n_pos > fc.n_delay:
@@ -160,13 +177,14 @@ def fire_kernel(
             n_pos = 0
             n_neg += 1
             if n_neg > fc.max_uphill:
-                reason = 3
+                reason = STOP_UPHILL
                 break
             if not (fc.initial_delay and step < fc.n_delay):
                 if dt * fc.f_dec >= fc.dt_min:
                     dt *= fc.f_dec
                 alpha = fc.alpha_start
             reset = True
+        pfv, ff, vv = sums.p_fv, sums.ff, sums.vv
         fnorm = np.sqrt(ff)
         inv_fnorm = 1.0 / fnorm if fnorm > 0.0 else 0.0
         # Speed bound after kick and mixing; both grow with dt, so the bound at the
@@ -187,36 +205,25 @@ def fire_kernel(
         upd = Update(True, back, 0.0 if reset else 1.0, 1.0 - alpha, alpha * vpost * inv_fnorm, dte)
         dt_prev = dte
         step += 1
-        if may_fuse(a1, a2, back * vmax + dte * vb, growth, skin):
+        if may_fuse(disp, back * vmax + dte * vb, nl.skin):
             # update fused into the force pass (same arithmetic, same order)
-            energy, fsum, ncont, pfv, ff, vv, fmax2, a1, a2, v2max = force_pass(
-                x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, upd
-            )
-            vmax = np.sqrt(v2max)
-            if needs_rebuild(a1, a2, growth, skin):  # only if the bound failed
-                idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-                rows = pair_rows(start, idx, rows)
-                n_rebuilds += 1
-                growth = 0.0
-                a1 = a2 = 0.0
+            sums = forces_of(nl, v, f, law, effects, buf, upd)
+            vmax = np.sqrt(sums.v2max)
+            disp = Displacements(sums.a1, sums.a2, disp.growth)
+            if must_rebuild(disp, nl.skin):  # only if the bound failed
+                nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
                 f[:, :] = 0.0
-                energy, fsum, ncont, pfv, ff, vv, fmax2, _, _, _ = force_pass(
-                    x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE
-                )
+                sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
         else:
-            a1, a2, v2max = update_range(0, n, x, v, f, xref, upd, 0.0, 0.0, 0.0)
+            a1, a2, v2max = update_range(0, n, nl.x, v, f, nl.xref, upd, 0.0, 0.0, 0.0)
             vmax = np.sqrt(v2max)
-            if needs_rebuild(a1, a2, growth, skin):
-                idx = rebuild(x, d, v, xref, dref, perm, box, skin, start, idx)
-                rows = pair_rows(start, idx, rows)
-                n_rebuilds += 1
-                growth = 0.0
-                a1 = a2 = 0.0
-            energy, fsum, ncont, pfv, ff, vv, fmax2, _, _, _ = force_pass(
-                x, d, v, f, xref, rows, idx, start[n], box, law, effects, buf, NO_UPDATE
-            )
+            disp = Displacements(a1, a2, disp.growth)
+            if must_rebuild(disp, nl.skin):
+                nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
+            sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
         n_eval += 1
-    return idx, rows, step, n_eval, n_rebuilds, reason, energy, fsum, ncont, fmax2
+    return nl, FireOutcome(step, n_eval, n_rebuilds, reason, sums.energy, sums.fsum,
+                           sums.ncont, sums.fmax2)
 
 
 @dataclass(frozen=True)
@@ -292,18 +299,11 @@ def minimise(
     law = scene.law_record()
     v = np.zeros((state.n, 3))
     f = np.zeros((state.n, 3))
-    out = fire_kernel(
-        *cache.kernel_arrays(v, f),
-        law,
-        scene.effect_records(minimisation=True),
-        scene.fire.constants(),
-        int(max_steps),
-        float(force_tol),
-        bool(relative_force_tol),
-        float(energy_tol),
-        rebuild_first,
-    )
-    cache.idx, cache.rows, steps, n_eval, n_rebuilds, reason, _, fsum, ncont, fmax2 = out
+    stop = FireStop(int(max_steps), float(force_tol), bool(relative_force_tol),
+                    float(energy_tol))
+    nl, out = fire_kernel(cache.arrays(), v, f, law, scene.effect_records(minimisation=True),
+                          scene.fire.constants(), stop, rebuild_first)
+    cache.adopt(nl)
     cache.store(state.positions)
     state._neighbours = cache
     ev = evaluate_sorted(cache, law)
@@ -312,12 +312,12 @@ def minimise(
         energy_per_particle=ev.energy / state.n,
         pressure=ev.pressure,
         stress=ev.stress,
-        max_force=float(np.sqrt(fmax2)),
-        mean_contact_force=float(fsum / ncont) if ncont else 0.0,
+        max_force=float(np.sqrt(out.fmax2)),
+        mean_contact_force=float(out.fsum / out.ncont) if out.ncont else 0.0,
         n_contacts=ev.n_contacts,
-        steps=int(steps),
-        force_evaluations=int(n_eval),
-        n_rebuilds=int(n_rebuilds),
-        converged=reason in (1, 2),
-        reason=REASONS[reason],
+        steps=int(out.steps),
+        force_evaluations=int(out.force_evaluations),
+        n_rebuilds=int(out.n_rebuilds),
+        converged=out.reason in (STOP_FORCE, STOP_ENERGY),
+        reason=STOP_REASONS[out.reason],
     )

@@ -31,9 +31,11 @@ __all__ = [
     "NO_UPDATE",
     "PAIR_BLOCK",
     "Evaluation",
+    "PassSums",
     "Update",
     "evaluate",
     "force_pass",
+    "forces_of",
     "pair_block",
     "stress_pass",
     "update_range",
@@ -101,6 +103,24 @@ class Update(NamedTuple):
 NO_UPDATE = Update(False, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
+class PassSums(NamedTuple):
+    """What one :func:`force_pass` returns: energy (eps), fsum = sum of contact force
+    magnitudes (eps/d_l), ncont contacts, the FIRE sums p_fv = F.v, ff = F.F, vv = v.v,
+    fmax2 = max |F_i|^2, and the update's a1 >= a2 (squared two largest displacements
+    from xref) and v2max (largest v^2), 0 without an update."""
+
+    energy: float
+    fsum: float
+    ncont: int
+    p_fv: float
+    ff: float
+    vv: float
+    fmax2: float
+    a1: float
+    a2: float
+    v2max: float
+
+
 @njit(cache=True, error_model="numpy")
 def update_range(lo, hi, x, v, f, xref, upd, a1, a2, v2max):
     """Apply ``upd`` to particles lo..hi-1; return the updated (a1, a2, v2max).
@@ -134,12 +154,20 @@ def update_range(lo, hi, x, v, f, xref, upd, a1, a2, v2max):
 
 
 @njit(cache=True, error_model="numpy")
+def forces_of(nl, v, f, law, effects, buf, upd):
+    """:func:`force_pass` over the list of a :class:`~loosejam.dem.neighbours.VerletArrays`
+    record (all of its pairs); returns its :class:`PassSums`."""
+    return force_pass(nl.x, nl.d, v, f, nl.xref, nl.rows, nl.idx, nl.start[nl.x.shape[0]],
+                      nl.box, law, effects, buf, upd)
+
+
+@njit(cache=True, error_model="numpy")
 def force_pass(x, d, v, f, xref, rows, idx, m, box, law, effects, buf, upd):
     """Add contact (and effect) forces to f; return the energy and the FIRE sums.
 
-    Returns (energy, sum of contact force magnitudes, number of contacts,
-    P = F.v, F.F, v.v, max |F_i|^2, a1, a2, v2max); the last three are those of
-    :func:`update_range` if ``upd.active`` (else 0). v is only read by effects, the
+    Returns :class:`PassSums` (energy, sum of contact force magnitudes, number of
+    contacts, P = F.v, F.F, v.v, max |F_i|^2, a1, a2, v2max); the last three are those
+    of :func:`update_range` if ``upd.active`` (else 0). v is only read by effects, the
     sums and the update. buf is a (5, PAIR_BLOCK + BUF_PAD) work array; (rows, idx, m) the flat
     list (see :mod:`~loosejam.dem.neighbours`). The list is processed in blocks of
     pairs: update the particles the block touches for the first time (j <= rows[1, k1
@@ -223,7 +251,7 @@ def force_pass(x, d, v, f, xref, rows, idx, m, box, law, effects, buf, upd):
     if upd.active:
         a1, a2, v2max = update_range(moved, n, x, v, f, xref, upd, a1, a2, v2max)
     p_fv, ff, vv, fmax2 = _finish(done, n, x, v, f, effects, p_fv, ff, vv, fmax2)
-    return energy, fsum, ncont, p_fv, ff, vv, fmax2, a1, a2, v2max
+    return PassSums(energy, fsum, ncont, p_fv, ff, vv, fmax2, a1, a2, v2max)
 
 
 @njit(cache=True, error_model="numpy")

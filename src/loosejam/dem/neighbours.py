@@ -34,13 +34,25 @@ minimum image depend on it).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from loosejam.dem.state import as_box, as_diameters, as_positions, check_box_fits
 
-__all__ = ["NeighbourCache", "build_list", "contacts", "pair_rows", "pairs_within"]
+__all__ = [
+    "Displacements",
+    "NeighbourCache",
+    "VerletArrays",
+    "build_list",
+    "contacts",
+    "displacements_since_build",
+    "must_rebuild",
+    "pair_rows",
+    "pairs_within",
+    "rebuild_list",
+]
 
 
 @njit(cache=True)
@@ -281,6 +293,73 @@ def needs_rebuild(a1, a2, grow, skin):
     return np.sqrt(a1) + np.sqrt(a2) + max(grow, 0.0) >= skin
 
 
+class VerletArrays(NamedTuple):
+    """What every step kernel works on: a :class:`NeighbourCache`'s sorted arrays and
+    list, in one record (numba passes it as a struct of the arrays: no copy, no cost).
+
+    x (N, 3), d (N,), xref/dref (at build), perm (sorted -> original), the CSR list
+    start (N+1,) / idx (uint32) and its flat form rows (2, len(idx)), box (3,), skin.
+    A rebuild may reallocate idx and rows: :func:`rebuild_list` returns a new record.
+    """
+
+    x: np.ndarray
+    d: np.ndarray
+    xref: np.ndarray
+    dref: np.ndarray
+    perm: np.ndarray
+    start: np.ndarray
+    idx: np.ndarray
+    rows: np.ndarray
+    box: np.ndarray
+    skin: float
+
+
+class Displacements(NamedTuple):
+    """What the rebuild rule reads: a1 >= a2, the squared two largest displacements
+    since the build (d_l^2), and the largest diameter growth since the build (d_l)."""
+
+    a1: float
+    a2: float
+    growth: float
+
+
+@njit(cache=True)
+def max_growth(d, dref):
+    """The largest d_i - dref_i (d_l); 0 for no particles."""
+    g = 0.0
+    for i in range(d.shape[0]):
+        g = max(g, d[i] - dref[i])
+    return g
+
+
+@njit(cache=True)
+def displacements_since_build(nl):
+    """:class:`Displacements` of the record's x, d against xref, dref."""
+    a1, a2 = largest_displacements(nl.x, nl.xref)
+    return Displacements(a1, a2, max_growth(nl.d, nl.dref))
+
+
+@njit(cache=True)
+def must_rebuild(disp, skin):
+    """The rebuild rule (:func:`needs_rebuild`) on a :class:`Displacements` record."""
+    return needs_rebuild(disp.a1, disp.a2, disp.growth, skin)
+
+
+@njit(cache=True)
+def rebuild_list(nl, v, n_rebuilds):
+    """Rebuild the Verlet list of ``nl``: the one rebuild step of every kernel.
+
+    Wraps and cell-sorts (permuting x, d, v, perm; v may have zero rows), rebuilds the
+    half list and its flat form. Returns (the record with the possibly reallocated idx
+    and rows, zero :class:`Displacements`, n_rebuilds + 1).
+    """
+    idx = rebuild(nl.x, nl.d, v, nl.xref, nl.dref, nl.perm, nl.box, nl.skin, nl.start, nl.idx)
+    rows = pair_rows(nl.start, idx, nl.rows)
+    nl = VerletArrays(nl.x, nl.d, nl.xref, nl.dref, nl.perm, nl.start, idx, rows, nl.box,
+                      nl.skin)
+    return nl, Displacements(0.0, 0.0, 0.0), n_rebuilds + 1
+
+
 def estimate_capacity(n: int, box: np.ndarray, cutoff: float) -> int:
     """Expected half-list length for n particles and the largest pair cutoff (+25 %)."""
     rho = n / float(np.prod(box))
@@ -335,11 +414,14 @@ class NeighbourCache:
         self.x[:] = self.xref + u
         self.d[:] = diameters[self.perm]
 
-    def kernel_arrays(self, v: np.ndarray, f: np.ndarray) -> tuple:
-        """The leading arguments every step kernel takes, in their order:
-        (x, d, v, f, xref, dref, perm, start, idx, rows, box, skin)."""
-        return (self.x, self.d, v, f, self.xref, self.dref, self.perm, self.start,
-                self.idx, self.rows, self.box, self.skin)
+    def arrays(self) -> VerletArrays:
+        """The record the step kernels take (the cache's own arrays, not copies)."""
+        return VerletArrays(self.x, self.d, self.xref, self.dref, self.perm, self.start,
+                            self.idx, self.rows, self.box, float(self.skin))
+
+    def adopt(self, nl: VerletArrays) -> None:
+        """Keep the list arrays a kernel returns (a rebuild may have reallocated them)."""
+        self.idx, self.rows = nl.idx, nl.rows
 
     def store(self, positions: np.ndarray) -> None:
         """Write the sorted positions back to a state's array (original order, wrapped)."""
@@ -350,20 +432,8 @@ class NeighbourCache:
 def build_list(positions, diameters, box, skin: float) -> NeighbourCache:
     """A fresh sorted copy and Verlet list of the given configuration (no validation)."""
     cache = NeighbourCache.empty(positions, diameters, box, skin)
-    empty_v = np.empty((0, 3))
-    cache.idx = rebuild(
-        cache.x,
-        cache.d,
-        empty_v,
-        cache.xref,
-        cache.dref,
-        cache.perm,
-        cache.box,
-        cache.skin,
-        cache.start,
-        cache.idx,
-    )
-    cache.rows = pair_rows(cache.start, cache.idx, cache.rows)
+    nl, _, _ = rebuild_list(cache.arrays(), np.empty((0, 3)), 0)
+    cache.adopt(nl)
     return cache
 
 

@@ -1,0 +1,56 @@
+"""The benchmark outside the engine: its hand-written reference kernel runs the same
+trajectory as the scene kernel, bit for bit, and ``main`` prints its name=value lines."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import loosejam.dem
+from loosejam.bench import dem as bench
+from loosejam.dem import minimise
+from loosejam.dem.fire import (
+    STOP_ENERGY,
+    STOP_FORCE,
+    STOP_MAX_STEPS,
+    STOP_REASONS,
+    STOP_UPHILL,
+)
+
+
+def test_handwritten_kernel_follows_the_scene_kernel_bit_for_bit():
+    # 4000 FIRE steps from a random start at phi = 0.66 (heavy overlaps): many fused
+    # steps, the separate update path before rebuilds, and several rebuilds.
+    start = bench.standard_state(400, 0.66)
+    scene = bench._fire_scene(0.2)
+    a, b = start.copy(), start.copy()
+    res = minimise(a, scene, max_steps=4000, force_tol=0.0, energy_tol=0.0)
+    rebuilds = bench._run_handwritten(b, scene, 4000)
+    assert res.reason == "max_steps" and res.steps == 4000
+    assert rebuilds == res.n_rebuilds and rebuilds >= 3
+    assert a.positions.tobytes() == b.positions.tobytes()
+    assert not np.array_equal(a.positions, start.positions)
+
+
+def test_stop_reasons_are_named_once():
+    assert STOP_REASONS == {STOP_MAX_STEPS: "max_steps", STOP_FORCE: "force",
+                            STOP_ENERGY: "energy", STOP_UPHILL: "uphill"}
+    assert len(set(STOP_REASONS)) == 4
+
+
+def test_main_prints_the_contract_lines(capsys):
+    bench.main(["--n", "300", "--steps", "20", "--repeats", "1"])
+    lines = capsys.readouterr().out.splitlines()
+    values = dict(line.split("=", 1) for line in lines if " " not in line)
+    for name in ("scene_fire_ns_per_particle_step", "handwritten_fire_ns_per_particle_step",
+                 "scene_over_handwritten", "dynamics_ns_per_particle_step",
+                 "damped_dynamics_ns_per_particle_step"):
+        assert float(values[name]) > 0.0, name
+    assert lines[-1].startswith("ns_per_particle_step=") and float(lines[-1].split("=")[1]) > 0
+
+
+def test_engine_package_holds_no_benchmark():
+    import pkgutil
+
+    names = {m.name for m in pkgutil.iter_modules(loosejam.dem.__path__)}
+    assert names == {"dynamics", "effects", "fire", "forces", "laws", "neighbours", "scene",
+                     "state"}
