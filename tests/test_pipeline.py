@@ -86,7 +86,8 @@ def test_adding_an_x_small_value_plans_only_the_new_jobs(ci_run):
     assert done.returncode == 0, done.stderr
     planned = job_counts(done.stdout + done.stderr)
     assert planned.get("jam") == 2  # (0.85, 0.3) for two seeds; (1, 0.3) is mono
-    assert set(planned) <= {"jam", "aggregate", "theory", "figures", "all"}
+    assert set(planned) <= {"jam", "aggregate", "theory", "valley", "pair_correlation",
+                            "figures", "all"}
     assert "Rr~0.85_Xs~0.3_seed~1" in done.stdout + done.stderr
 
 
