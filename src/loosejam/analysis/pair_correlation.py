@@ -222,9 +222,11 @@ def pair_correlation_of_positions(positions, box, r_max: float, bin_width: float
 #: and noisy at small N. The second layer is split (jammed packings: sub-peaks at
 #: sqrt(3) and 2 sigma), and its two sub-peaks have windows of their own, cut at
 #: 1.85 d_l, so that every panel labels the same two features (one window for the
-#: whole layer labelled whichever sub-peak happened to be higher). In each window the
-#: highest maximum is the peak.
-SHELLS = ((0.7, 1.3, 0.0), (1.5, 1.85, 0.03), (1.85, 2.25, 0.03), (2.3, 3.05, 0.05))
+#: whole layer labelled whichever sub-peak happened to be higher). Their smoothing is
+#: one default bin (0.02 d_l): the sub-peak at 2 ends in a cliff at 2 sigma, and 0.03
+#: d_l flattened it below the prominence cut in a reduced run (N = 256, 2 seeds). In
+#: each window the highest maximum is the peak.
+SHELLS = ((0.7, 1.3, 0.0), (1.5, 1.85, 0.02), (1.85, 2.25, 0.02), (2.3, 3.05, 0.05))
 #: the names of the SHELLS windows (the ``shell`` coordinate of the panels' Dataset).
 SHELL_NAMES = ("contact", "second_sqrt3", "second_2", "third")
 

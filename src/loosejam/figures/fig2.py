@@ -60,13 +60,16 @@ def figure_2(data: xr.Dataset):
             for shell, pos in zip(panel.shell.values, panel.peak_position.values, strict=True):
                 if not np.isfinite(pos):
                     continue
-                height = float(np.interp(pos, r, g))
+                # above the curve's top near the peak (a smoothed peak sits below it)
+                near = np.abs(r - pos) <= 0.05
+                height = float(np.nanmax(g[near])) if near.any() else float(np.interp(pos, r, g))
                 colour = OKABE_ITO["vermillion"] if shell == "third" else "k"
                 if height > 0.85 * top:  # a clipped (contact) peak: label beside it
                     ax.text(pos + 0.06, 0.8 * top, f"{pos:.2f}", ha="left", va="center",
                             fontsize=6, color=colour)
-                else:
-                    ax.text(pos, height + 0.04 * top, f"{pos:.2f}", ha="center",
+                else:  # the two second-layer sub-peaks' labels lean apart
+                    ha = {"second_sqrt3": "right", "second_2": "left"}.get(shell, "center")
+                    ax.text(pos, height + 0.04 * top, f"{pos:.2f}", ha=ha,
                             va="bottom", fontsize=6, color=colour)
             peak = float(np.nanmax(g)) if finite.size and np.isfinite(g).any() else np.nan
             title = (rf"{_letter(k)} $R_r = {float(panel.Rr):g}$, $X_s = {float(panel.Xs):g}$"
