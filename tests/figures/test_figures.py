@@ -1,26 +1,36 @@
 """Figures on synthetic datasets: non-empty files, byte-stable reruns, provenance, p(r)."""
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import matplotlib
+import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+import xarray as xr
 from PIL import Image
 
-from loosejam.analysis import valley_verdict
+from loosejam.analysis import (
+    SHELL_NAMES,
+    pair_correlation_panels,
+    seed_averaged_pair_correlation,
+    shell_peaks,
+    valley_verdict,
+)
 from loosejam.figures import (
     figure_1a,
     figure_1b,
     figure_2,
     make_figures,
-    pair_correlation_panels,
     provenance_from_attrs,
     save,
-    seed_averaged_pair_correlation,
-    shell_peaks,
     write_valley_csv,
 )
+from loosejam.figures.fig1 import resolved_zero_lines
+from loosejam.workflow import write_pair_correlation, write_valley
 
 from .synthetic import (
     ATTRS,
@@ -103,7 +113,7 @@ def test_pair_correlation_is_in_units_of_the_packings_large_diameter():
     data = _fig2_data()
     # r_max lowered to half the box in d_l: fcc(3) has L = 3 sqrt(2) nn.
     assert data.attrs["r_max"] == pytest.approx(1.5 * np.sqrt(2.0), rel=1e-12)
-    first = data.peak.sel(shell=1).values
+    first = data.peak_position.sel(shell="contact").values
     np.testing.assert_allclose(first, 1.0, atol=0.02)  # FCC contact shell at r = d_l
     assert bool(data.n_packings.values.tolist() == [2, 2])
 
@@ -118,25 +128,90 @@ def test_seed_average_of_identical_packings_equals_one_packing():
         seed_averaged_pair_correlation([], 2.0, 0.05)
 
 
-def test_shell_peaks_find_the_highest_maximum_in_each_layer():
+def _split_second_layer(r, sqrt3_height, two_height):
+    return (1.0 + 5 * np.exp(-((r - 1.0) / 0.02) ** 2)
+            + sqrt3_height * np.exp(-((r - 1.73) / 0.05) ** 2)
+            + two_height * np.exp(-((r - 2.0) / 0.05) ** 2)
+            + 0.4 * np.exp(-((r - 2.6) / 0.1) ** 2))
+
+
+@pytest.mark.parametrize(("sqrt3_height", "two_height"), [(0.8, 1.2), (1.2, 0.8)])
+def test_shell_peaks_find_both_second_layer_subpeaks_whichever_is_higher(sqrt3_height,
+                                                                         two_height):
+    # Figure 2 used to label only the higher sub-peak: 1.96 in some panels, 1.74 in others.
     r = np.arange(0.005, 3.0, 0.01)
-    g = (1.0 + 5 * np.exp(-((r - 1.0) / 0.02) ** 2) + 0.8 * np.exp(-((r - 1.73) / 0.05) ** 2)
-         + 1.2 * np.exp(-((r - 2.0) / 0.05) ** 2) + 0.4 * np.exp(-((r - 2.6) / 0.1) ** 2))
-    np.testing.assert_allclose(shell_peaks(r, g), [1.0, 2.0, 2.6], atol=0.01)
+    g = _split_second_layer(r, sqrt3_height, two_height)
+    peaks = shell_peaks(r, g)
+    assert list(SHELL_NAMES) == ["contact", "second_sqrt3", "second_2", "third"]
+    np.testing.assert_allclose(peaks, [1.0, 1.73, 2.0, 2.6], atol=0.01)
 
 
-def test_missing_panel_and_failed_aggregate_still_render(tmp_path):
-    packings = {PANELS[0]: [packing_dataset(*PANELS[0], seed=1)]}
-    data = pair_correlation_panels(PANELS, packings, r_max=2.0, bin_width=0.05)
-    assert np.isnan(data.p.sel(panel=1)).all() and int(data.n_packings[1]) == 0
-    save(figure_2(data), tmp_path / "fig2", PROVENANCE)
-    failed = phi_rcp_dataset(all_failed=True)
-    save(figure_1a(failed, theory_dataset()), tmp_path / "fig1a", PROVENANCE)
-    save(figure_1b(failed, theory_dataset(), valley_verdict(failed)), tmp_path / "fig1b",
-         PROVENANCE)
+def test_figure_2_writes_both_subpeak_labels_in_every_panel():
+    r = np.arange(0.01, 3.2, 0.02)
+    curves = [_split_second_layer(r, 0.8, 1.2), _split_second_layer(r, 1.2, 0.8)]
+    peaks = [shell_peaks(r, g) for g in curves]
+    data = xr.Dataset(
+        {"pair_correlation": (("panel", "r"), np.array(curves)),
+         "peak_position": (("panel", "shell"), np.array(peaks)),
+         "n_packings": ("panel", [2, 2])},
+        coords={"r": r, "shell": list(SHELL_NAMES), "Rr": ("panel", [0.85, 0.85]),
+                "Xs": ("panel", [0.05, 0.5])},
+        attrs={"r_max": 3.2, "bin_width": 0.02})
+    fig = figure_2(data)
+    for ax in fig.axes[:2]:
+        labels = sorted(float(t.get_text()) for t in ax.texts if t.get_text()[0].isdigit())
+        np.testing.assert_allclose(labels, [1.0, 1.73, 2.0, 2.6], atol=0.011)
+    plt.close(fig)
 
 
-def test_make_figures_from_files(tmp_path, capsys):
+def test_dem_zero_line_is_drawn_only_beside_a_resolved_point():
+    xs, rr = np.array([0.0, 0.1, 0.2, 0.3]), np.array([0.8, 0.9, 1.0])
+    z = np.ones((3, 4))
+    z[1, 1] = -1.0  # one negative cell: the contour closes a loop around it
+    noisy = np.zeros_like(z, dtype=bool)
+    assert resolved_zero_lines(xs, rr, z, noisy) == []
+    resolved = noisy.copy()
+    resolved[1, 1] = True
+    lines = resolved_zero_lines(xs, rr, z, resolved)
+    vertices = np.concatenate(lines)
+    # the loop crosses the four edges out of (0.9, 0.1) at their midpoints
+    expected = {(0.05, 0.9), (0.15, 0.9), (0.1, 0.85), (0.1, 0.95)}
+    assert {tuple(np.round(v, 12)) for v in vertices} == expected
+    # significant only on the positive side of one edge: only that crossing is resolved,
+    # and a single resolved vertex makes no segment
+    one_side = noisy.copy()
+    one_side[1, 2] = True
+    assert resolved_zero_lines(xs, rr, z, one_side) == []
+    with pytest.raises(ValueError, match="shape"):
+        resolved_zero_lines(xs, rr, z[:2], noisy)
+
+
+def test_figure_1b_draws_the_zero_line_around_the_significant_point_only():
+    # synthetic: (0.9, 0.05) is significantly negative; make (0.85, 0.05) negative too,
+    # but within its noise: the contour around it (y = 0.85 crossings) is not drawn.
+    ds = phi_rcp_dataset()
+    ds["delta"] = ds.delta.where(~((ds.Rr == 0.85) & (ds.Xs == 0.05)), -1e-6)
+    verdict = valley_verdict(ds)
+    assert not bool(verdict.significant.sel(Rr=0.85, Xs=0.05))
+    fig = figure_1b(ds, theory_dataset(), verdict)
+    dotted = [ln for ln in fig.axes[0].get_lines() if ln.get_linestyle() == ":"]
+    assert len(dotted) == 1
+    y = dotted[0].get_ydata()
+    assert y.size == 3 and np.all(np.abs(y - 0.85) > 0.04)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert any(r"DEM (beside $|\Delta| > 2$ SE)" in t for t in labels)
+    plt.close(fig)
+    noisy = ds.copy()
+    noisy["delta"] = ds.delta.where(~((ds.Rr == 0.9) & (ds.Xs == 0.05)), -1e-6)
+    fig = figure_1b(noisy, theory_dataset(), valley_verdict(noisy))
+    assert [ln for ln in fig.axes[0].get_lines() if ln.get_linestyle() == ":"] == []
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert any("DEM (not resolved)" in t for t in labels)
+    plt.close(fig)
+
+
+def _pipeline_datasets(tmp_path):
+    """The figures rule's inputs as the workflow's steps write them."""
     ds, theory = phi_rcp_dataset(), theory_dataset()
     ds.to_netcdf(tmp_path / "phi_rcp.nc")
     theory.to_netcdf(tmp_path / "theory.nc")
@@ -147,9 +222,61 @@ def test_make_figures_from_files(tmp_path, capsys):
         files.append(path)
     panels = [{"size_ratio": 0.85, "x_small": 0.05, "packing": [0.85, 0.05]},
               {"size_ratio": 0.85, "x_small": 0.0, "packing": [1.0, 0.0]}]
-    written = make_figures(tmp_path / "phi_rcp.nc", tmp_path / "theory.nc", files, panels,
-                           tmp_path / "figures", bin_width=0.05)
-    assert {p.name for p in written} == {"fig1a.pdf", "fig1a.png", "fig1b.pdf", "fig1b.png",
-                                         "fig2.pdf", "fig2.png", "valley.csv"}
+    write_valley(tmp_path / "phi_rcp.nc", tmp_path / "valley.nc")
+    write_pair_correlation(files, panels, tmp_path / "pair_correlation.nc", bin_width=0.05)
+    return [tmp_path / name for name in ("phi_rcp.nc", "theory.nc", "valley.nc",
+                                         "pair_correlation.nc")]
+
+
+def test_analysis_steps_write_the_datasets_the_figures_draw(tmp_path, capsys):
+    inputs = _pipeline_datasets(tmp_path)
     err = capsys.readouterr().err
     assert "min Delta" in err and "2 packings" in err and "0 packings" in err
+    with xr.open_dataset(inputs[2]) as verdict:
+        assert verdict.significant.dtype == bool and verdict.is_mono.dtype == bool
+        assert "min Delta" in verdict.attrs["summary"]
+        assert verdict.attrs["git_commit"] == ATTRS["git_commit"]
+        expected = valley_verdict(phi_rcp_dataset())
+        for name in ("delta", "delta_err", "t_stat", "p_value", "significant", "phi_mono"):
+            np.testing.assert_array_equal(verdict[name].values, expected[name].values)
+    with xr.open_dataset(inputs[3]) as data:
+        assert data.n_packings.values.tolist() == [2, 0]
+        assert list(data.shell.values) == list(SHELL_NAMES)
+        assert data.pair_correlation.attrs["long_name"] and data.r.attrs["units"] == "d_l"
+        np.testing.assert_allclose(data.peak_position.sel(shell="contact")[0], 1.0, atol=0.02)
+
+
+def test_make_figures_draws_the_datasets_byte_identically_to_in_memory(tmp_path):
+    inputs = _pipeline_datasets(tmp_path)
+    written = make_figures(*inputs, tmp_path / "figures")
+    assert {p.name for p in written} == {"fig1a.pdf", "fig1a.png", "fig1b.pdf", "fig1b.png",
+                                         "fig2.pdf", "fig2.png", "valley.csv"}
+    # the same figures drawn from the in-memory analysis: the files do not differ
+    ds, theory = phi_rcp_dataset(), theory_dataset()
+    packings = {(0.85, 0.05): [packing_dataset(0.85, 0.05, s) for s in (1, 2)]}
+    points = [(0.85, 0.05), (0.85, 0.0)]
+    data = pair_correlation_panels(points, packings, r_max=3.2, bin_width=0.05)
+    direct = tmp_path / "direct"
+    save(figure_2(data), direct / "fig2", PROVENANCE)
+    save(figure_1b(ds, theory, valley_verdict(ds), points), direct / "fig1b", PROVENANCE)
+    for name in ("fig2.pdf", "fig2.png", "fig1b.pdf", "fig1b.png"):
+        assert (direct / name).read_bytes() == (tmp_path / "figures" / name).read_bytes(), name
+
+
+def test_figures_never_import_the_engine_theory_or_analysis(tmp_path):
+    inputs = _pipeline_datasets(tmp_path)
+    code = (
+        "import sys\n"
+        "from loosejam.figures import make_figures, make_accuracy_figure\n"
+        f"make_figures(*{[str(p) for p in inputs]!r}, {str(tmp_path / 'out')!r})\n"
+        "bad = sorted(m for m in sys.modules if m.startswith(('loosejam.dem', "
+        "'loosejam.theory', 'loosejam.analysis', 'loosejam.jamming')) or m == 'numba')\n"
+        "assert not bad, bad\n"
+        "print('figures-only', len(sys.modules))\n"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=env, check=False, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "figures-only" in done.stdout
+    assert (tmp_path / "out" / "fig2.png").stat().st_size > 1000
