@@ -12,10 +12,18 @@ Neither rule is fitted here; both predict Delta >= 0 over the paper's range of R
   + 0.0857 S delta^2, with delta the radius polydispersity (number-weighted std/mean)
   and S its skewness.
 
+Both rules take any size distribution: ``santos_phi_j_moments`` from its raw moments
+M_1..M_3, ``desmond_weeks_phi_rcp_stats`` from its (delta, S) (``size_statistics``
+computes them from a packing's diameters), ``rules_for_distribution`` for the
+continuous families of ``loosejam.theory.distributions``. The binary forms below are
+their two-species special cases.
+
 Units: lengths in units of d_l; everything dimensionless. Inputs broadcast.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -67,3 +75,107 @@ def desmond_weeks_phi_rcp(
     skew_delta2 = (1.0 - size_ratio) ** 2 * np.sqrt(x_small * x_large) * (x_small - x_large)
     skew_delta2 = skew_delta2 / mean**2
     return DESMOND_WEEKS_MONO + 0.0658 * delta + 0.0857 * skew_delta2
+
+
+# --------------------------------------------------------------------------------------
+# Any size distribution: the same two rules from the distribution's moments.
+# --------------------------------------------------------------------------------------
+
+def size_statistics(
+    diameters: np.ndarray, fractions: np.ndarray | None = None
+) -> tuple[float, float, float]:
+    """(mean, delta, S) of a number distribution of diameters: mean, s.d./mean, skewness.
+
+    Args:
+        diameters: d_i > 0 (any unit), e.g. one per sphere of a packing.
+        fractions: number weights x_i (summing to 1); None weighs every d_i equally.
+
+    Central moments are summed about the mean (no raw-moment cancellation), so a
+    nearly mono set gives delta and S to round-off. S = 0 where delta = 0. Dimensionless
+    apart from the mean (units of d).
+
+    Raises:
+        ValueError: no diameters, a non-positive one, or weights of another length,
+            negative, or not summing to 1 within 1e-9.
+    """
+    d = np.asarray(diameters, dtype=float).reshape(-1)
+    x = np.full(d.size, 1.0 / max(d.size, 1)) if fractions is None else (
+        np.asarray(fractions, dtype=float).reshape(-1))
+    if d.size == 0 or x.shape != d.shape:
+        raise ValueError("size_statistics: need as many weights as diameters (at least 1)")
+    if not np.all(np.isfinite(d) & (d > 0)) or not np.all(np.isfinite(x) & (x >= 0)):
+        raise ValueError("size_statistics: diameters must be > 0 and weights >= 0")
+    if abs(float(x.sum()) - 1.0) > 1e-9:
+        raise ValueError(f"size_statistics: weights sum to {float(x.sum())!r}, not 1")
+    mean = float(x @ d)
+    c = d - mean
+    var = float(x @ c**2)
+    if var <= (1e-15 * mean) ** 2:
+        return mean, 0.0, 0.0
+    sd = math.sqrt(var)
+    return mean, sd / mean, float(x @ c**3) / sd**3
+
+
+def santos_phi_j_moments(
+    m1: np.ndarray | float, m2: np.ndarray | float, m3: np.ndarray | float,
+    phi_mono: float = 0.64,
+) -> np.ndarray:
+    """phi_J of any size distribution by the Santos et al. (2014) rule, from M_1..M_3.
+
+    phi_J = phi_J1 / (phi_J1 + beta (1 - phi_J1)), beta = M_2^2/(M_1 M_3) (module
+    docstring); the raw moments may be in any unit. Dimensionless.
+
+    Raises:
+        ValueError: phi_mono outside (0, 1) or non-positive moments.
+    """
+    if not (0.0 < phi_mono < 1.0):
+        raise ValueError(f"phi_mono={phi_mono!r}: must lie in (0, 1)")
+    m1, m2, m3 = (np.asarray(m, dtype=float) for m in (m1, m2, m3))
+    if not (np.all(m1 > 0) and np.all(m2 > 0) and np.all(m3 > 0)):
+        raise ValueError("santos_phi_j_moments: moments must be > 0")
+    beta = m2**2 / (m1 * m3)
+    return phi_mono / (phi_mono + beta * (1.0 - phi_mono))
+
+
+def desmond_weeks_phi_rcp_stats(
+    delta: np.ndarray | float, skewness: np.ndarray | float
+) -> np.ndarray:
+    """phi_RCP = 0.634 + 0.0658 delta + 0.0857 S delta^2 (Desmond & Weeks 2014).
+
+    Args:
+        delta: polydispersity s.d./mean (of radii or diameters: the same number), >= 0.
+        skewness: S of the same distribution.
+
+    Returns dimensionless phi_RCP. The fit was made for delta up to about 0.3 and
+    |S| up to about 2-3; beyond that it is an extrapolation.
+
+    Raises:
+        ValueError: a negative or non-finite delta.
+    """
+    delta = np.asarray(delta, dtype=float)
+    skewness = np.asarray(skewness, dtype=float)
+    if not np.all(np.isfinite(delta) & (delta >= 0)):
+        raise ValueError("desmond_weeks_phi_rcp_stats: delta must be finite and >= 0")
+    return DESMOND_WEEKS_MONO + 0.0658 * delta + 0.0857 * skewness * delta**2
+
+
+def rules_for_distribution(
+    family: str, polydispersity: np.ndarray | float, phi_mono: float = 0.64
+) -> tuple[np.ndarray, np.ndarray]:
+    """(Santos phi_J, Desmond-Weeks phi_RCP) of a family of ``theory.distributions``.
+
+    From the family's exact moments and skewness at each delta (mean 1). Both are
+    dimensionless, with the shape of ``polydispersity``.
+
+    Raises:
+        ValueError: as ``distributions.check_family`` or the rules.
+    """
+    from . import distributions
+
+    deltas = np.asarray(polydispersity, dtype=float)
+    flat = deltas.reshape(-1)
+    m = np.array([distributions.moments(family, v) for v in flat]).reshape(-1, 3)
+    s = np.array([distributions.skewness(family, v) for v in flat])
+    santos = santos_phi_j_moments(m[:, 0], m[:, 1], m[:, 2], phi_mono)
+    dw = desmond_weeks_phi_rcp_stats(flat, s)
+    return santos.reshape(deltas.shape), dw.reshape(deltas.shape)
