@@ -19,7 +19,8 @@ import xarray as xr
 
 from ..analysis import PackingObservables, packing_observables, species_from_diameters
 from ..dem import State
-from .packing import Composition, composition, initial_state
+from ..theory.rules import size_statistics
+from .packing import Composition, check_sizes, composition, initial_state
 from .protocols import Outcome, ProtocolSettings, run_protocol
 
 #: status flags of a packing (netCDF flag_values / flag_meanings).
@@ -44,24 +45,32 @@ def _observables(state: State) -> PackingObservables:
     d_max = float(state.diameters.max())
     # Small boxes (N ~ 16) cannot hold the default 1.2 sigma neighbour shell twice.
     factor = min(1.2, 0.999 * float(state.box.min()) / (2.0 * d_max))
+    d = state.diameters
+    # Polydisperse packings: "small"/"large" rattlers are those below/above the median d.
+    species = (species_from_diameters(d) if np.unique(d).size <= 2
+               else (d >= np.median(d)).astype(np.int64))
     return packing_observables(
-        state.positions, state.diameters, state.box,
-        species_from_diameters(state.diameters), neighbour_factor=max(factor, 1.0),
+        state.positions, d, state.box, species, neighbour_factor=max(factor, 1.0),
     )
 
 
 def jam_packing(
     size_ratio: float, x_small: float, seed: int, n_particles: int,
     settings: ProtocolSettings | None = None, progress=sys.stderr,
+    diameters: np.ndarray | None = None,
 ) -> JamResult:
     """Generate the packing of (R_r, X_s, seed) and locate phi_J with ``settings``.
 
+    ``diameters`` (N,), e.g. from ``packing.diameters_for`` (any size distribution),
+    replaces the two sizes of (R_r, X_s), which then only label the packing.
     Raises ValueError for bad input (before any work); a packing that does not
     converge within its budget comes back with status "not converged" instead.
     """
     settings = ProtocolSettings() if settings is None else settings
     comp = composition(n_particles, size_ratio, x_small)
-    state = initial_state(comp, seed, settings.phi_start)
+    if diameters is not None:
+        diameters = check_sizes(diameters)
+    state = initial_state(comp, seed, settings.phi_start, diameters)
     start = time.process_time()
     label = f" Rr={size_ratio} Xs={x_small} seed={seed}"
     outcome, driver = run_protocol(settings, state, label=label, progress=progress)
@@ -97,6 +106,9 @@ def jam_dataset(result: JamResult, save_positions: bool = False) -> xr.Dataset:
         "n_small": result.comp.n_small,
         "status": STATUS_FLAGS[out.status],
     }
+    # realised size distribution (scale free): s.d./mean and skewness of the diameters
+    _, delta, skew = size_statistics(out.state.diameters)
+    values["realised_polydispersity"], values["realised_skewness"] = delta, skew
     dims = ("Rr", "Xs", "seed")
     data = {name: (dims, np.full((1, 1, 1), value)) for name, value in values.items()}
     data["status_reason"] = (dims, np.full((1, 1, 1), out.reason or "", dtype=object))
