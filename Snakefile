@@ -254,3 +254,6 @@ rule accuracy_figure:
     threads: 1
     script:
         "scripts/accuracy_figure.py"
+
+
+include: "rules/polydisperse.smk"

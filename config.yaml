@@ -42,3 +42,12 @@ theory:
     n_x_small: 201
     size_ratio_min: 0.5
     x_small_min: 1.0e-4
+
+polydisperse:            # snakemake --cores 2 polydisperse (not in all; protocol from simulation)
+  families: [lognormal, gamma]                      # lognormal, gamma, uniform, powerlaw
+  polydispersity: [0.0, 0.05, 0.1, 0.15, 0.2, 0.3]  # delta = s.d./mean; 0 = mono, shared
+  seeds: [1, 2, 3, 4]
+  n_particles: 5000
+  placement: quantile    # sizes at the (i + 1/2)/N quantiles (or random, from the seed)
+  closures: [bmcsl, percus_yevick]                  # theory curves (any number of species)
+  theory_points: 61      # fine delta grid of the theory curves

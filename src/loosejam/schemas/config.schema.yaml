@@ -266,3 +266,63 @@ properties:
         minItems: 2
         items: {type: integer, minimum: 3}
         default: [11, 21, 41, 81, 161, 321]
+  polydisperse:
+    description: >
+      The polydisperse study (snakemake --cores 2 polydisperse; not part of all): DEM
+      packings with sizes from continuous families (mean diameter 1, polydispersity
+      delta = s.d./mean), the mono packing (delta = 0) shared by the families, with the
+      protocol of 'simulation'; results in <output_dir>/polydisperse.nc and
+      <figures_dir>/polydisperse.pdf/.png, with the theory of each closure and the
+      Desmond-Weeks and Santos rules.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      families:
+        description: Size-distribution families (loosejam.theory.distributions).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [lognormal, gamma, uniform, powerlaw]}
+        default: [lognormal, gamma]
+      polydispersity:
+        description: >
+          Polydispersities delta >= 0 (0, the mono packing, is needed for Delta). The
+          engine supports size sets with d_max <= 3.5 mean diameters (log-normal and
+          Gamma up to about delta = 0.35 at N = 5000).
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+        default: [0.0, 0.05, 0.1, 0.15, 0.2, 0.3]
+      seeds:
+        description: Random seeds of the initial positions (the same for every delta).
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [1, 2, 3, 4]
+      n_particles:
+        description: Number of spheres N per packing.
+        type: integer
+        minimum: 2
+        default: 5000
+      placement:
+        description: >
+          quantile (sphere i at the (i + 1/2)/N quantile: the same size set for every
+          seed) or random (drawn from the seed).
+        type: string
+        enum: [quantile, random]
+        default: quantile
+      closures:
+        description: Closures of the theory curves (defined for any number of species).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [bmcsl, percus_yevick]}
+        default: [bmcsl, percus_yevick]
+      theory_points:
+        description: Points of the fine delta grid of the theory curves (0 to the largest delta).
+        type: integer
+        minimum: 2
+        default: 61
