@@ -9,7 +9,7 @@ import pytest
 
 from loosejam.jamming import ProtocolSettings, jam_dataset, jam_packing
 from loosejam.jamming.packing import (
-    MAX_SIZE_SPREAD,
+    MAX_DMAX_OVER_MEAN,
     check_sizes,
     composition,
     diameters_for,
@@ -70,9 +70,17 @@ def test_mono_limit_and_discrete_mixture():
 def test_unsupported_spreads_fail_fast():
     start = time.perf_counter()
     with pytest.raises(ValueError, match="exceeds the supported"):
-        diameters_for(5000, 1, "lognormal", 0.5)
+        diameters_for(5000, 1, "lognormal", 0.4)  # d_max = 3.89 <d>
+    assert diameters_for(5000, 1, "lognormal", 0.35).max() < MAX_DMAX_OVER_MEAN
+    assert diameters_for(5000, 1, "gamma", 0.4).max() < MAX_DMAX_OVER_MEAN
+    big = np.ones(2000)
+    big[0] = 1.01 * MAX_DMAX_OVER_MEAN * (1999 / (2000 - 1.01 * MAX_DMAX_OVER_MEAN))
     with pytest.raises(ValueError, match="exceeds the supported"):
-        check_sizes(np.array([1.0, 1.0 / (1.01 * MAX_SIZE_SPREAD)] * 1000))
+        check_sizes(big)
+    big[0] *= 0.98
+    check_sizes(big)
+    # tiny spheres cost nothing: no bound on d_min
+    check_sizes(np.r_[np.full(1000, 1e-3), np.ones(1000)])
     with pytest.raises(ValueError, match="must exceed 2 d_max"):
         diameters_for(64, 1, "lognormal", 0.3)
     assert time.perf_counter() - start < 5.0  # an error, never a hang

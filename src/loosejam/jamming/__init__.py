@@ -1,11 +1,12 @@
 """Jamming protocols: phi_J, Z, rattlers and order of one (R_r, X_s, seed) packing.
 
-``packing`` (composition, rounding, random start), ``protocols`` (bisect,
-extrapolate, paper), ``job`` (one job -> one dataset). Uses ``analysis`` and ``dem``.
+``packing`` (composition, rounding, random start, sizes from any distribution),
+``protocols`` (bisect, extrapolate, paper), ``job`` (one job -> one dataset).
+Uses ``analysis``, ``dem`` and ``theory.distributions``.
 """
 
 from .job import STATUS_FLAGS, JamResult, jam_dataset, jam_packing
-from .packing import Composition, composition, initial_state
+from .packing import Composition, check_sizes, composition, diameters_for, initial_state
 from .protocols import PREPARATIONS, PROTOCOLS, ProtocolSettings, run_protocol
 
 __all__ = [
@@ -15,7 +16,9 @@ __all__ = [
     "Composition",
     "JamResult",
     "ProtocolSettings",
+    "check_sizes",
     "composition",
+    "diameters_for",
     "initial_state",
     "jam_dataset",
     "jam_packing",

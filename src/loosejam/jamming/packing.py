@@ -25,10 +25,13 @@ stores the realised delta and skewness. ``placement="random"`` draws them from t
 seed instead (a stream independent of the positions). A discrete mixture gets
 n_i = x_i N spheres rounded by largest remainders (ties to the first species).
 
-Supported size spread: d_max/d_min <= ``MAX_SIZE_SPREAD`` (the cell list's cells
-are max(d) + skin wide, so the cost of a list build grows like (d_max + skin)^3 per
-particle), and the box must exceed twice d_max up to phi = 0.74 (minimum image);
-beyond either, ``diameters_for`` raises ValueError before any work.
+Supported size spread: d_max <= ``MAX_DMAX_OVER_MEAN`` = 3.5 mean diameters. The
+cell list's cells are max(d) + skin wide, so the candidates a list build scans grow
+like (d_max + skin)^3 per particle (about 12 times the mono number at d_max = 3.5);
+small spheres cost nothing extra, so d_min has no bound. Log-normal sizes pass up to
+delta = 0.35 at N = 5000 (0.3 at N = 20000), Gamma up to 0.4, uniform and the power
+law up to 0.5. The box must also exceed twice d_max up to phi = 0.74 (minimum
+image). Beyond either, ``check_sizes`` raises ValueError before any work.
 
 Units: lengths in d_l = 1 (binary) or the mean diameter (distributions); small
 diameter R_r.
@@ -44,8 +47,9 @@ import numpy as np
 from ..dem import State, random_state
 from ..theory import distributions
 
-#: Largest d_max/d_min accepted (log-normal delta = 0.3 at N = 5000 has 8.9).
-MAX_SIZE_SPREAD = 12.0
+#: Largest d_max/<d> accepted: it sets the cell width (log-normal delta = 0.3 at
+#: N = 5000 has 2.85).
+MAX_DMAX_OVER_MEAN = 3.5
 #: Densest packing fraction at which the box must still hold 2 d_max.
 PHI_BOX_CHECK = 0.74
 PLACEMENTS = ("quantile", "random")
@@ -122,20 +126,20 @@ def check_sizes(diameters: np.ndarray) -> np.ndarray:
     """Check that the engine supports this size set; return it as a float array.
 
     Raises:
-        ValueError: a non-positive or non-finite diameter, d_max/d_min above
-            ``MAX_SIZE_SPREAD``, or a box at phi = 0.74 not larger than 2 d_max (too
+        ValueError: a non-positive or non-finite diameter, d_max/<d> above
+            ``MAX_DMAX_OVER_MEAN``, or a box at phi = 0.74 not larger than 2 d_max (too
             few spheres for the spread; each message names the numbers).
     """
     d = np.asarray(diameters, dtype=float).reshape(-1)
     if d.size < 2 or not np.all(np.isfinite(d) & (d > 0.0)):
         raise ValueError("diameters: need at least 2, each finite and > 0")
-    spread = float(d.max() / d.min())
-    if spread > MAX_SIZE_SPREAD:
-        raise ValueError(f"size spread d_max/d_min = {spread:.3g} exceeds the supported "
-                         f"{MAX_SIZE_SPREAD:g} (the cell list's cells are max(d) wide)")
+    spread = float(d.max() / d.mean())
+    if spread > MAX_DMAX_OVER_MEAN:
+        raise ValueError(f"size spread d_max/<d> = {spread:.3g} exceeds the supported "
+                         f"{MAX_DMAX_OVER_MEAN:g} (the cell list's cells are max(d) wide)")
     side = (math.pi / 6.0 * float(np.sum(d**3)) / PHI_BOX_CHECK) ** (1.0 / 3.0)
     if side <= 2.0 * float(d.max()):
-        raise ValueError(f"N = {d.size} spheres with d_max = {d.max():.3g} (mean 1): the box "
+        raise ValueError(f"N = {d.size} spheres with d_max/<d> = {spread:.3g}: the box "
                          f"side {side:.3g} at phi = {PHI_BOX_CHECK} must exceed 2 d_max; "
                          "use more spheres or a narrower distribution")
     return d

@@ -288,8 +288,8 @@ properties:
       polydispersity:
         description: >
           Polydispersities delta >= 0 (0, the mono packing, is needed for Delta). The
-          engine supports size sets with d_max <= 3.5 mean diameters (log-normal and
-          Gamma up to about delta = 0.35 at N = 5000).
+          engine supports size sets with d_max <= 3.5 mean diameters (at N = 5000:
+          log-normal up to delta = 0.35, Gamma up to 0.4; a larger one is an error).
         type: array
         minItems: 2
         uniqueItems: true
