@@ -64,6 +64,11 @@ def test_polydisperse_dataset(poly_run):
             assert float(ds.desmond_weeks_phi_rcp.sel(family=family, polydispersity=0.1)) == \
                 pytest.approx(float(dw), abs=1e-14)
         assert ds.sizes["polydispersity_fine"] == 11
+        # the theory of the 64 quantile sizes (tails cut) lies just below the family's
+        cut = ds.phi_rcp_sizes.sel(polydispersity=0.1) - ds.phi_rcp.sel(polydispersity=0.1)
+        assert bool(((cut < 0) & (cut > -1e-4)).all())
+        assert bool((abs(ds.phi_rcp_sizes.sel(polydispersity=0.0) - ds.phi_rcp_mono)
+                     < 1e-14).all())
         assert ds.attrs["git_commit"] and ds.attrs["config_json"]
 
 

@@ -105,6 +105,8 @@ VARIABLES: dict[str, dict[str, str]] = {
                             "units": "1"},
     "theory_delta": {"long_name": "Delta of the theory against its own mono value",
                      "units": "1"},
+    "phi_rcp_sizes": {"long_name": "phi_RCP of the theory for the N quantile-placed "
+                      "diameters of the packings (truncated tails)", "units": "1"},
     "theory_delta_fine": {"long_name": "Delta of the theory, fine grid", "units": "1"},
     "skewness": {"long_name": "skewness S of the size distribution (exact)", "units": "1"},
     "skewness_fine": {"long_name": "skewness S of the size distribution, fine grid",

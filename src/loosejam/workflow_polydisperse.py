@@ -85,6 +85,24 @@ def write_polydisperse_theory(config: Mapping[str, Any], path: str | Path) -> Pa
         n_fine=section["theory_points"], phi_cp=theory["phi_cp"],
         z_target=theory["z_target"], rules_phi_mono=theory["rules_phi_mono"],
     )
+    # The same theory for the packings' own N diameters (quantiles, truncated tails):
+    # how much the finite size set moves phi_RCP from the untruncated family's.
+    import numpy as np
+
+    from .jamming.packing import diameters_for
+    from .theory.mixture import phi_rcp_mixture
+
+    n = int(section["n_particles"])
+    sizes = np.full((ds.sizes["closure"], ds.sizes["family"], ds.sizes["polydispersity"]),
+                    np.nan)
+    for b, family in enumerate(section["families"]):
+        for c, delta in enumerate(section["polydispersity"]):
+            d = diameters_for(n, 1, family, delta) if delta > 0 else np.ones(n)
+            weights = np.full(n, 1.0 / n)
+            for a, closure in enumerate(section["closures"]):
+                sizes[a, b, c] = phi_rcp_mixture(d, weights, closure, theory["phi_cp"],
+                                                 theory["z_target"])
+    ds["phi_rcp_sizes"] = (("closure", "family", "polydispersity"), sizes)
     ds.attrs.update(provenance_attrs("loosejam: theory of the polydisperse study", config))
     return write_dataset(ds, path)
 
