@@ -81,6 +81,9 @@ VARIABLES: dict[str, dict[str, str]] = {
     "force_evaluations": {"long_name": "force evaluations spent on the packing", "units": "1"},
     "cpu_seconds": {"long_name": "CPU time of the protocol (one thread)", "units": "s"},
     "n_small": {"long_name": "number of small spheres, floor(X_s N + 1/2)", "units": "1"},
+    "realised_polydispersity": {"long_name": "s.d./mean of the packing's diameters",
+                                "units": "1"},
+    "realised_skewness": {"long_name": "skewness of the packing's diameters", "units": "1"},
     "status": {"long_name": "status of the packing", "units": "1"},
     "status_reason": {"long_name": "why a packing is not ok (empty if ok)", "units": "1"},
     "positions": {"long_name": "particle centres of the final state", "units": "d_l"},
@@ -94,6 +97,31 @@ VARIABLES: dict[str, dict[str, str]] = {
     "phi_j_sd": {"long_name": "sample standard deviation of phi_J over seeds", "units": "1"},
     "phi_j_sem": {"long_name": "standard error of the mean phi_J", "units": "1"},
     "delta_err": {"long_name": "standard error of Delta (independent samples)", "units": "1"},
+    # the polydisperse study (results/polydisperse.nc; loosejam.analysis.polydisperse)
+    "family": {"long_name": "size-distribution family (mean diameter 1)", "units": "1"},
+    "polydispersity": {"long_name": "polydispersity delta = s.d./mean of the diameter "
+                       "(asked)", "units": "1"},
+    "polydispersity_fine": {"long_name": "polydispersity delta (fine grid of the theory)",
+                            "units": "1"},
+    "theory_delta": {"long_name": "Delta of the theory against its own mono value",
+                     "units": "1"},
+    "phi_rcp_sizes": {"long_name": "phi_RCP of the theory for the N quantile-placed "
+                      "diameters of the packings (truncated tails)", "units": "1"},
+    "theory_delta_fine": {"long_name": "Delta of the theory, fine grid", "units": "1"},
+    "skewness": {"long_name": "skewness S of the size distribution (exact)", "units": "1"},
+    "skewness_fine": {"long_name": "skewness S of the size distribution, fine grid",
+                      "units": "1"},
+    "santos_phi_j_fine": {"long_name": "phi_J by Santos et al. (2014), fine grid",
+                          "units": "1"},
+    "desmond_weeks_phi_rcp_fine": {"long_name": "phi_RCP by Desmond & Weeks (2014), fine "
+                                   "grid", "units": "1"},
+    "phi_j_minus_mono": {"long_name": "mean phi_J minus the mono mean phi_J", "units": "1"},
+    "realised_polydispersity_mean": {"long_name": "mean over seeds of the realised s.d./mean",
+                                     "units": "1"},
+    "realised_skewness_mean": {"long_name": "mean over seeds of the realised skewness",
+                               "units": "1"},
+    "below_mono_2se": {"long_name": "1 where the mean phi_J lies more than 2 SE (paired) "
+                       "below the mono mean", "units": "1"},
     # the accuracy study (results/accuracy_cost.nc; loosejam.workflow.aggregate_accuracy)
     "method_name": {"long_name": "accuracy-study method (a protocol and its precision knob)",
                "units": "1"},
@@ -170,7 +198,7 @@ def apply_schema(ds: xr.Dataset) -> xr.Dataset:
 #: Sources in dem/, analysis/ and jamming/ that cannot change a packing's file.
 NOT_IN_SOURCE_HASH = frozenset(
     {"bench.py", "handwritten.py", "valley.py", "pair_correlation.py", "lattices.py",
-     "accuracy.py"}
+     "accuracy.py", "polydisperse.py"}
 )
 
 
