@@ -14,9 +14,9 @@ import os
 import sys
 
 import pandas as pd
-from snakemake.utils import Paramspace, min_version, validate
+from snakemake.utils import Paramspace, min_version
 
-from loosejam.config import schema_path, validate_config
+from loosejam.config import validate_config
 from loosejam.io import source_hash
 from loosejam.workflow import (
     accuracy_jobs,
@@ -31,10 +31,10 @@ min_version("8.0")
 configfile: "config.yaml"
 
 
-# loosejam's check first: one short message naming the key and the allowed range.
-# Then Snakemake's own validate against the same schema, which fills the defaults.
-FILLED = validate_config(config)
-validate(config, str(schema_path()))
+# The one validation (the package's JSON schema, the same as loosejam jam's): one
+# short message naming the key and the allowed range. `config` becomes the one
+# filled copy: every default written out, so a rule's params see every setting.
+config.update(validate_config(config))
 
 SOURCE = source_hash()
 # Numba's cache belongs to the workflow (git-ignored) and is keyed by the source hash:
@@ -178,9 +178,9 @@ rule figures:
 # --------------------------------------------------------------------------------------
 # 6. The accuracy study: snakemake --cores 2 accuracy (README "What accuracy costs").
 # --------------------------------------------------------------------------------------
-ACCURACY = FILLED["accuracy"]
+ACCURACY = config["accuracy"]
 ACCURACY_METHODS = {m["name"]: m for m in ACCURACY["methods"]}
-ACCURACY_BASE = {"law": FILLED["simulation"]["law"], **FILLED["simulation"]["protocol_settings"]}
+ACCURACY_BASE = {"law": config["simulation"]["law"], **config["simulation"]["protocol_settings"]}
 ACCURACY_RUN = "{method}/n~{n}_Rr~{Rr}_Xs~{Xs}_seed~{seed}"
 
 
@@ -221,7 +221,7 @@ rule accuracy_jam:
 rule accuracy_aggregate:
     input:
         [f"{OUT}/accuracy/{j['method']}/n~{j['n']}_Rr~{j['Rr']}_Xs~{j['Xs']}_seed~{j['seed']}.nc"
-         for j in accuracy_jobs(FILLED)],
+         for j in accuracy_jobs(config)],
     output:
         f"{OUT}/accuracy_cost.nc",
     params:

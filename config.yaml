@@ -14,13 +14,11 @@ simulation:
   n_particles: 5000      # N spheres per packing
   law: hertz             # hertz (the paper's) or harmonic
   protocol: extrapolate  # extrapolate (default), bisect (O'Hern reference), paper (Z = 6 rule)
-  protocol_settings:     # precision knobs; see the README's "Jamming protocols"
-    preparation: quench
-    quench_phi: 0.68
-    force_tol: 1.0e-7
-    pressure_floor: 5.0e-7
-    fit_decades: 1.0
-    steps_per_decade: 3
+  # Protocol knobs (quench_phi, pressure_floor, force_tol, FIRE, ...): each one's
+  # default, range and meaning are in src/loosejam/schemas/config.schema.yaml under
+  # simulation.protocol_settings; set here only those you change, e.g.
+  #   protocol_settings: {pressure_floor: 1.0e-6}
+  protocol_settings: {}
   save_positions:        # packings whose positions Figure 2 needs (R_r = 0.85)
     - {size_ratio: 0.85, x_small: 0.0}
     - {size_ratio: 0.85, x_small: 0.02}

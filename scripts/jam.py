@@ -1,4 +1,8 @@
-"""Snakemake script: jam one (R_r, X_s, seed) packing -> results/packings/...nc."""
+"""Snakemake script: jam one (R_r, X_s, seed) packing -> results/packings/...nc.
+
+Progress lines go to the rule's log; the packing's one summary line to the log and
+to stdout, which Snakemake shows on the terminal.
+"""
 
 import os
 import sys
@@ -14,5 +18,5 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821
     run_jam_job(
         float(point["Rr"]), float(point["Xs"]), int(point["seed"]),
         snakemake.params.simulation, snakemake.params.save_positions,  # noqa: F821
-        snakemake.output[0],  # noqa: F821
+        snakemake.output[0], summary=(sys.stdout, log),  # noqa: F821
     )

@@ -96,16 +96,75 @@ def test_theory_rule_writes_dataset_on_fresh_checkout(tmp_path):
         assert float(abs(ds.delta.sel(Xs=0.0)).max()) < 1e-12
 
 
-def test_schema_protocol_defaults_equal_the_package_defaults():
-    # config.yaml's knobs and loosejam.jamming.ProtocolSettings must not drift apart.
+SCHEMA_TYPES = {float: "number", int: "integer", str: "string", bool: "boolean",
+                dict: "object"}
+
+
+def test_schema_and_protocol_settings_agree_field_by_field():
+    # The schema is the one definition of every protocol knob: each ProtocolSettings
+    # field is a schema key with the same type and default, and the other way round.
+    import typing
+    from dataclasses import MISSING, fields
+
+    from loosejam.config import settings_schema
+    from loosejam.jamming import PREPARATIONS, PROTOCOLS, ProtocolSettings
+
+    schema = settings_schema()["properties"]
+    hints = typing.get_type_hints(ProtocolSettings)
+    names = [f.name for f in fields(ProtocolSettings)]
+    assert sorted(names) == sorted(schema)
+    defaults = ProtocolSettings()
+    for f in fields(ProtocolSettings):
+        rule = schema[f.name]
+        origin = typing.get_origin(hints[f.name]) or hints[f.name]
+        assert rule["type"] == SCHEMA_TYPES[origin], f.name
+        default = f.default if f.default is not MISSING else f.default_factory()
+        assert default == rule["default"] == getattr(defaults, f.name), f.name
+        assert type(default) is origin or (origin is float and type(default) is int), f.name
+    assert tuple(schema["protocol"]["enum"]) == PROTOCOLS
+    assert tuple(schema["preparation"]["enum"]) == PREPARATIONS
+    # the FIRE block lists exactly the engine's FIRE parameters (their defaults are the
+    # engine's: a key left out keeps it)
+    from loosejam.dem.scene import FireParams
+
+    assert sorted(schema["fire"]["properties"]) == sorted(f.name for f in fields(FireParams))
+    # the filled config's simulation section is the package's defaults
+    simulation = validate_config({})["simulation"]
+    assert ProtocolSettings.from_mapping(
+        {"law": simulation["law"], "protocol": simulation["protocol"],
+         **simulation["protocol_settings"]}) == defaults
+
+
+def test_config_yaml_repeats_no_protocol_default():
+    # A knob's default lives in the schema only: config.yaml sets the knobs it changes.
+    raw = yaml.safe_load((ROOT / "config.yaml").read_text())["simulation"]
+    defaults = validate_config({})["simulation"]["protocol_settings"]
+    for key, value in (raw.get("protocol_settings") or {}).items():
+        assert defaults[key] != value, key
+
+
+def test_paper_rule_target_is_not_the_theory_target():
     from loosejam.jamming import ProtocolSettings
 
-    simulation = validate_config({})["simulation"]
-    defaults = ProtocolSettings()
-    assert simulation["protocol"] == defaults.protocol
-    assert simulation["law"] == defaults.law
-    for key, value in simulation["protocol_settings"].items():
-        assert getattr(defaults, key) == value, key
-    assert load_config(ROOT / "config.yaml")["simulation"]["protocol_settings"].items() <= {
-        k: getattr(defaults, k) for k in simulation["protocol_settings"]
-    }.items()
+    assert "z_target" not in ProtocolSettings.__dataclass_fields__
+    config = validate_config({"theory": {"z_target": 5.0},
+                              "simulation": {"protocol_settings": {"paper_z_target": 4.0}}})
+    assert config["theory"]["z_target"] == 5.0
+    assert config["simulation"]["protocol_settings"]["paper_z_target"] == 4.0
+
+
+BAD_SETTINGS = [
+    ({"quench_phi": 0.3}, "simulation.protocol_settings.quench_phi",
+     "quench_phi=0.3 is below phi_start=0.55"),
+    ({"skin": 0.0}, "simulation.protocol_settings.skin", "exclusiveMinimum=0"),
+    ({"fire": {"f_dec": 1.5}}, "simulation.protocol_settings.fire.f_dec", "maximum=1"),
+    ({"adaptive_dt": "yes"}, "simulation.protocol_settings.adaptive_dt", "type=boolean"),
+]
+
+
+@pytest.mark.parametrize(("settings", "key", "message"), BAD_SETTINGS)
+def test_bad_protocol_setting_names_key_and_values(settings, key, message):
+    with pytest.raises(ConfigError) as info:
+        validate_config({"simulation": {"protocol_settings": settings}})
+    assert info.value.key == key and f"'{key}'" in str(info.value)
+    assert message in str(info.value)

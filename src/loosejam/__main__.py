@@ -1,110 +1,142 @@
-"""The one CLI: ``python -m loosejam jam ...`` (also installed as ``loosejam``).
+"""The one CLI of loosejam (installed as the console script loosejam).
 
-``jam``: one packing, one netCDF file of its observables::
+  loosejam jam --size-ratio 0.85 --x-small 0.1 --seed 3 --n 5000 --out packing.nc
+               [--protocol extrapolate] [--law hertz] [--save-positions]
+               [--set KEY=VALUE ...]
+      one packing, one netCDF file of its observables: the same job as the
+      workflow's jam rule (loosejam.workflow.run_jam_job).
+  loosejam warm
+      compile (or load from the cache) the numba kernels.
+  loosejam bench {dem,theory,jam} [ARGS ...]
+      the benchmarks (loosejam.bench); loosejam bench jam --help lists its studies.
 
-    python -m loosejam jam --size-ratio 0.85 --x-small 0.1 --seed 3 --n 5000 \\
-        --out packing.nc [--protocol extrapolate] [--law hertz] [--save-positions] \\
-        [--set key=value ...]
-
-``--set`` overrides any field of ``loosejam.jamming.ProtocolSettings`` (numbers are
-parsed as floats or ints). Bad input fails before any work, naming the value;
-progress goes to stderr.
+--set overrides a field of the protocol settings (config.yaml's
+simulation.protocol_settings; numbers are parsed as ints or floats, true/false and
+JSON as JSON). Every value is checked against the config schema before any work; a
+bad one ends in one line naming the flag, the value and the allowed range (exit
+status 2). Progress goes to stderr, the packing's summary line to stdout.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
-from .io import provenance_attrs, write_dataset
+from .config import ConfigError, parse_overrides, settings_schema, validate_config
 
-
-def _parse_value(text: str):
-    for cast in (int, float):
-        try:
-            return cast(text)
-        except ValueError:
-            pass
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError:
-        return text
-
-
-def _overrides(pairs: list[str]) -> dict:
-    out = {}
-    for pair in pairs:
-        if "=" not in pair:
-            raise ValueError(f"--set {pair!r}: expected key=value")
-        key, value = pair.split("=", 1)
-        out[key.strip()] = _parse_value(value.strip())
-    return out
+#: config key (prefix) -> the jam flag that sets it, for error messages.
+_FLAGS = {
+    "grid.size_ratio": "--size-ratio",
+    "grid.x_small": "--x-small",
+    "grid.seeds": "--seed",
+    "simulation.n_particles": "--n",
+    "simulation.law": "--law",
+    "simulation.protocol": "--protocol",
+}
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser (flag names are a contract: scripts rely on them)."""
-    parser = argparse.ArgumentParser(prog="loosejam", description=__doc__.splitlines()[0])
+    fields = settings_schema()["properties"]
+    parser = argparse.ArgumentParser(
+        prog="loosejam", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
-    jam = sub.add_parser("jam", help="jam one (R_r, X_s, seed) packing")
+    jam = sub.add_parser("jam", help="jam one (R_r, X_s, seed) packing",
+                         description="Jam one (R_r, X_s, seed) packing into a netCDF file.")
     jam.add_argument("--size-ratio", type=float, required=True, help="R_r = d_s/d_l in (0, 1]")
     jam.add_argument("--x-small", type=float, required=True, help="X_s in [0, 1]")
-    jam.add_argument("--seed", type=int, required=True, help="random seed (>= 0)")
+    jam.add_argument("--seed", type=int, required=True,
+                     help="random seed, 0 <= seed <= 2147483647 (stored as int32)")
     jam.add_argument("--n", type=int, required=True, help="number of spheres N (>= 2)")
     jam.add_argument("--out", type=Path, required=True, help="output netCDF file")
-    jam.add_argument("--protocol", default="extrapolate",
-                     help="extrapolate (default), bisect or paper")
-    jam.add_argument("--law", default="hertz", help="hertz (default) or harmonic")
+    jam.add_argument("--protocol", default=None,
+                     help=f"one of {', '.join(fields['protocol']['enum'])} "
+                     f"(default {fields['protocol']['default']})")
+    jam.add_argument("--law", default=None,
+                     help=f"contact law, one of {', '.join(fields['law']['enum'])} "
+                     f"(default {fields['law']['default']})")
     jam.add_argument("--save-positions", action="store_true",
                      help="also store final positions, diameters and box")
     jam.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                     help="override a protocol setting (repeatable)")
-    sub.add_parser("warm", help="compile (or load from cache) the numba kernels")
+                     help="override a protocol setting, e.g. pressure_floor=1.0e-6 "
+                     "(repeatable; the keys of simulation.protocol_settings)")
+    sub.add_parser("warm", help="compile (or load from cache) the numba kernels",
+                   description="Compile (or load from the cache) the numba kernels.")
+    bench = sub.add_parser("bench", help="run a benchmark: dem, theory or jam",
+                           description="Run a benchmark; loosejam bench NAME --help "
+                           "shows its options.", add_help=False)
+    bench.add_argument("args", nargs=argparse.REMAINDER, help="NAME [ARGS ...]")
     return parser
 
 
 def warm() -> None:
-    """Jam a 32-sphere packing once, so every kernel is compiled into the cache."""
+    """Jam a 32-sphere packing once per contact law, so every kernel is in the cache."""
     import time
 
     from .jamming import ProtocolSettings, jam_packing
 
     start = time.perf_counter()
-    for law in ("hertz", "harmonic"):
+    for law in settings_schema()["properties"]["law"]["enum"]:
         jam_packing(0.8, 0.5, 0, 32, ProtocolSettings(law=law), progress=None)
     print(f"loosejam warm: kernels ready in {time.perf_counter() - start:.1f} s",
           file=sys.stderr)
 
 
+def jam_config(args: argparse.Namespace) -> dict:
+    """The validated config of one ``loosejam jam`` call (its flags as config keys).
+
+    Raises ConfigError (key and allowed range) or ValueError (a --set without '=').
+    """
+    overrides = parse_overrides(args.set)
+    simulation = {"n_particles": args.n,
+                  **{k: overrides.pop(k) for k in ("law", "protocol") if k in overrides},
+                  "protocol_settings": overrides}
+    for key in ("law", "protocol"):
+        if getattr(args, key) is not None:
+            simulation[key] = getattr(args, key)
+    return validate_config({
+        "grid": {"size_ratio": [args.size_ratio], "x_small": [args.x_small],
+                 "seeds": [args.seed]},
+        "simulation": simulation,
+    })
+
+
+def _flag_message(exc: ConfigError) -> str:
+    for prefix, flag in _FLAGS.items():
+        if exc.key == prefix or exc.key.startswith(prefix + "."):
+            return f"{flag}: {exc.problem}"
+    if exc.key.startswith("simulation.protocol_settings"):
+        name = exc.key[len("simulation.protocol_settings"):].lstrip(".")
+        return f"--set{' ' + name if name else ''}: {exc.problem}"
+    return str(exc)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2 for bad input)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["bench"]:
+        from .bench import main as bench_main
+
+        return bench_main(argv[1:])
     args = build_parser().parse_args(argv)
     if args.command == "warm":
         warm()
         return 0
-    from .jamming import ProtocolSettings, composition, jam_dataset, jam_packing
+    from .jamming import composition
+    from .workflow import run_jam_job
 
     try:
-        values = {"protocol": args.protocol, "law": args.law, **_overrides(args.set)}
-        settings = ProtocolSettings.from_mapping(values)
+        config = jam_config(args)
         composition(args.n, args.size_ratio, args.x_small)
-        if args.seed < 0:
-            raise ValueError(f"seed={args.seed}: must be >= 0")
+    except ConfigError as exc:
+        print(f"loosejam jam: error: {_flag_message(exc)}", file=sys.stderr)
+        return 2
     except (ValueError, TypeError) as exc:
         print(f"loosejam jam: error: {exc}", file=sys.stderr)
         return 2
-    result = jam_packing(args.size_ratio, args.x_small, args.seed, args.n, settings)
-    ds = jam_dataset(result, save_positions=args.save_positions)
-    ds.attrs.update(provenance_attrs("loosejam: one jammed packing"))
-    write_dataset(ds, args.out)
-    out = result.outcome
-    print(
-        f"[jam] {out.status}: phi_j={out.phi_j:.7f} +- {out.phi_j_err:.1e} "
-        f"z_backbone={result.observables.z_backbone:.4f} evals={result.force_evaluations} "
-        f"cpu={result.cpu_seconds:.1f}s {out.reason}",
-        file=sys.stderr,
-    )
+    run_jam_job(args.size_ratio, args.x_small, args.seed, config["simulation"],
+                args.save_positions, args.out)
     return 0
 
 

@@ -8,18 +8,31 @@ the workflow and the Python API agree on what a valid config is.
 from __future__ import annotations
 
 import copy
-from collections.abc import Mapping
+import functools
+import json
+import math
+from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
-from .theory.closures import Closure
+if TYPE_CHECKING:  # theory is imported where it is used: jamming reads this module
+    from .theory.closures import Closure
 
 
 class ConfigError(ValueError):
-    """An invalid configuration; the message names the key and the allowed range."""
+    """An invalid configuration; the message names the key and the allowed range.
+
+    ``key``: the dotted config key ("grid.seeds.0"); ``problem``: the message
+    without the key (the CLI names its own flag instead).
+    """
+
+    def __init__(self, message: str, key: str = "", problem: str = ""):
+        super().__init__(message)
+        self.key = key
+        self.problem = problem or message
 
 
 def schema_path() -> Path:
@@ -27,23 +40,117 @@ def schema_path() -> Path:
     return Path(str(resources.files("loosejam") / "schemas" / "config.schema.yaml"))
 
 
+@functools.lru_cache(maxsize=1)
+def _schema_text() -> str:
+    return schema_path().read_text()
+
+
 def _schema() -> dict[str, Any]:
-    return yaml.safe_load(schema_path().read_text())
+    return yaml.safe_load(_schema_text())
 
 
-def _error_message(error) -> str:
+def settings_schema() -> dict[str, Any]:
+    """JSON schema of ``loosejam.jamming.ProtocolSettings``: one object, every field.
+
+    The fields are ``simulation.protocol_settings`` of the config schema plus
+    ``simulation.law`` and ``simulation.protocol``, the one definition of each
+    field's type, range and default.
+    """
+    simulation = _schema()["properties"]["simulation"]["properties"]
+    block = copy.deepcopy(simulation["protocol_settings"])
+    block["properties"] = {"protocol": simulation["protocol"], "law": simulation["law"],
+                           **block["properties"]}
+    return block
+
+
+def settings_defaults() -> dict[str, Any]:
+    """Field -> default of every ProtocolSettings field, read from the schema."""
+    return {name: copy.deepcopy(sub["default"])
+            for name, sub in settings_schema()["properties"].items()}
+
+
+def _allowed(rule: Mapping[str, Any]) -> str:
+    allowed = [f"{word}={rule[word]}" for word in
+               ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum", "enum", "type",
+                "minItems") if word in rule]
+    return f" (allowed: {', '.join(allowed)})" if allowed else ""
+
+
+def _error_message(error) -> tuple[str, str, str]:
     key = ".".join(str(p) for p in error.absolute_path) or "<top level>"
     rule = error.schema
-    allowed = []
-    for word in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum", "enum",
-                 "type", "minItems"):
-        if word in rule:
-            allowed.append(f"{word}={rule[word]}")
-    hint = f" (allowed: {', '.join(allowed)})" if allowed else ""
     description = rule.get("description")
-    return f"config key {key!r}: {error.message}{hint}" + (
-        f" -- {description}" if description else ""
+    problem = f"{error.message}{_allowed(rule)}" + (
+        f" -- {' '.join(description.split())}" if description else ""
     )
+    return f"config key {key!r}: {problem}", key, problem
+
+
+def _config_error(error) -> ConfigError:
+    return ConfigError(*_error_message(error))
+
+
+@functools.lru_cache(maxsize=1)
+def _settings_validator():
+    import jsonschema
+
+    schema = settings_schema()
+    return jsonschema.validators.validator_for(schema)(schema)
+
+
+def check_protocol_settings(values: Mapping[str, Any]) -> None:
+    """Check a full set of ProtocolSettings fields against the schema and each other.
+
+    The one set of rules behind ``ProtocolSettings`` (its ``__post_init__``) and the
+    config's ``simulation`` section: types, ranges and enums from the schema, finite
+    numbers, and ``quench_phi >= phi_start`` (the quench goes up from the start).
+
+    Raises:
+        ValueError: ``"<field>=<value>: <what is wrong>"`` for the first bad field.
+    """
+    errors = sorted(_settings_validator().iter_errors(dict(values)),
+                    key=lambda e: [str(p) for p in e.absolute_path])
+    if errors:
+        error = errors[0]
+        path = [str(p) for p in error.absolute_path]
+        name = ".".join(path) or "settings"
+        value = error.instance
+        raise ValueError(f"{name}={value!r}: {error.message}{_allowed(error.schema)}")
+    for name, value in values.items():
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f"{name}={value!r}: must be a finite number")
+    if values["quench_phi"] < values["phi_start"]:
+        raise ValueError(
+            f"quench_phi={values['quench_phi']!r} is below phi_start={values['phi_start']!r}: "
+            "the quench goes up from the random start; set quench_phi >= phi_start"
+        )
+
+
+def _parse_value(text: str):
+    for cast in (int, float):
+        try:
+            return cast(text)
+        except ValueError:
+            pass
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text
+
+
+def parse_overrides(pairs: Sequence[str]) -> dict[str, Any]:
+    """``["key=value", ...]`` (the CLI's ``--set``) -> {key: value}.
+
+    Values are parsed as int, else float, else JSON (``true``, ``{"dt_max": 1.0}``),
+    else kept as text. Raises ValueError for an item without ``=``.
+    """
+    out = {}
+    for pair in pairs:
+        if "=" not in pair:
+            raise ValueError(f"--set {pair!r}: expected key=value")
+        key, value = pair.split("=", 1)
+        out[key.strip()] = _parse_value(value.strip())
+    return out
 
 
 def validate_config(config: Mapping[str, Any]) -> dict[str, Any]:
@@ -82,15 +189,36 @@ def validate_config(config: Mapping[str, Any]) -> dict[str, Any]:
         {"properties": set_defaults, "additionalProperties": fill_additional},
     )
     filled = copy.deepcopy(dict(config))
-    errors = sorted(filling(schema).iter_errors(filled), key=lambda e: list(e.absolute_path))
+    errors = sorted(filling(schema).iter_errors(filled),
+                    key=lambda e: [str(p) for p in e.absolute_path])
     if errors:
-        raise ConfigError(_error_message(errors[0]))
+        raise _config_error(errors[0])
     # Defaults fill during validation; validate once more so filled values are checked.
     errors = list(validator_class(schema).iter_errors(filled))
     if errors:
-        raise ConfigError(_error_message(errors[0]))
+        raise _config_error(errors[0])
+    _check_simulation(filled)
     _check_accuracy(filled)
     return filled
+
+
+def settings_values(simulation: Mapping[str, Any]) -> dict[str, Any]:
+    """ProtocolSettings fields of a (validated) ``simulation`` section."""
+    return {"protocol": simulation["protocol"], "law": simulation["law"],
+            **simulation["protocol_settings"]}
+
+
+def _check_simulation(config: Mapping[str, Any]) -> None:
+    """What the schema cannot say about the protocol settings (one field against another)."""
+    from .jamming.protocols import ProtocolSettings
+
+    try:
+        ProtocolSettings.from_mapping(settings_values(config["simulation"]))
+    except ValueError as exc:
+        name = str(exc).split("=", 1)[0]
+        key = ("simulation." + name if name in ("law", "protocol")
+               else "simulation.protocol_settings." + name)
+        raise ConfigError(f"config key {key!r}: {exc}", key, str(exc)) from None
 
 
 def _check_accuracy(config: Mapping[str, Any]) -> None:
@@ -149,6 +277,8 @@ def load_config(path: str | Path) -> dict[str, Any]:
 
 def closures_from_config(theory: Mapping[str, Any]) -> dict[str, Closure]:
     """Label -> Closure from the validated ``theory`` section."""
+    from .theory.closures import Closure
+
     return {
         label: Closure(spec["kind"], float(spec.get("n_l", 1.0)), float(spec.get("n_s", 1.0)))
         for label, spec in theory["closures"].items()

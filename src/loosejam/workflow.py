@@ -12,18 +12,18 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from .config import closures_from_config, validate_config
-from .io import provenance_attrs, write_dataset
+from .config import closures_from_config, settings_values
+from .io import STATUS_FLAGS, provenance_attrs, status_attrs, write_dataset
 from .theory import fine_axes, theory_dataset
 
 
 def write_theory(config: Mapping[str, Any], path: str | Path) -> Path:
     """Solve phi_RCP for every configured closure on the coarse and fine grids.
 
-    Writes ``path`` (netCDF4) atomically. Raises ConfigError for an invalid config and
-    ValueError for a grid point without a root (naming the point).
+    ``config``: the validated config (``loosejam.config.validate_config``; at least its
+    grid and theory sections). Writes ``path`` (netCDF4) atomically. Raises ValueError
+    for a grid point without a root (naming the point).
     """
-    config = validate_config(config)
     theory, grid = config["theory"], config["grid"]
     fine = theory["fine_grid"]
     start = time.perf_counter()
@@ -53,8 +53,6 @@ def write_theory(config: Mapping[str, Any], path: str | Path) -> Path:
 # DEM fan-out: which packings to simulate, one job, and the aggregate.
 # --------------------------------------------------------------------------------------
 
-#: status flags of the aggregate (the job's flags plus "missing": never ran).
-AGGREGATE_STATUS = {"ok": 0, "not converged": 1, "failed": 2, "missing": 3}
 MONO_POINT = (1.0, 0.0)
 
 
@@ -90,27 +88,54 @@ def wants_positions(config: Mapping[str, Any], size_ratio: float, x_small: float
 
 def run_jam_job(
     size_ratio: float, x_small: float, seed: int, simulation: Mapping[str, Any],
-    save_positions: bool, path: str | Path,
+    save_positions: bool, path: str | Path, summary=None,
 ) -> Path:
-    """One jam job of the pipeline: the packing's dataset written atomically to ``path``.
+    """One packing, written atomically to ``path``: the CLI's ``jam`` and the jam rule.
+
+    ``simulation``: the validated config's ``simulation`` section (``validate_config``;
+    this function does not validate again), from which ProtocolSettings is built, once.
+    Progress lines go to sys.stderr; when done, ``summary_line`` (point, seed, status,
+    phi_J, CPU seconds, force evaluations) is printed to each stream of ``summary``
+    (default: sys.stdout, which Snakemake shows on the terminal).
 
     A packing that does not converge is written with its status; only an exception in
     the code itself (a bug) makes the job fail.
     """
-    from .jamming import ProtocolSettings, jam_dataset, jam_packing
+    from .jamming import ProtocolSettings, jam_dataset, jam_packing, summary_line
 
-    settings = ProtocolSettings.from_mapping(
-        {"protocol": simulation["protocol"], "law": simulation["law"],
-         **simulation["protocol_settings"]}
-    )
+    settings = ProtocolSettings.from_mapping(settings_values(simulation))
     result = jam_packing(size_ratio, x_small, seed, simulation["n_particles"], settings)
     ds = jam_dataset(result, save_positions=save_positions)
     ds.attrs.update(provenance_attrs("loosejam: one jammed packing"))
     out = write_dataset(ds, path)
-    o = result.outcome
-    print(f"[jam] {o.status}: phi_j={o.phi_j:.7f} cpu={result.cpu_seconds:.1f}s "
-          f"evals={result.force_evaluations} {o.reason}", file=sys.stderr)
+    line = summary_line(result)
+    for stream in (sys.stdout,) if summary is None else summary:
+        print(line, file=stream, flush=True)
     return out
+
+
+def read_packing(file: str | Path) -> dict[str, Any] | None:
+    """The aggregate's record of one packing file: its point and per-seed values.
+
+    Returns {"point": (Rr, Xs, seed), name: value ...}, or None when the file cannot
+    be read (truncated by a full disk or an interrupted copy, not netCDF, or lacking
+    a variable): the file is then removed, so that the next ``snakemake`` run
+    recomputes that packing, and one line naming it is printed to stderr.
+    """
+    import xarray as xr
+
+    try:
+        with xr.open_dataset(file) as ds:
+            record = {name: ds[name].values.item() for name in [*PER_SEED, "status"]}
+            record["status_reason"] = str(ds["status_reason"].values.item())
+            record["point"] = (float(ds.Rr[0]), float(ds.Xs[0]), int(ds.seed[0]))
+    except (OSError, ValueError, KeyError, IndexError, RuntimeError) as exc:
+        Path(file).unlink(missing_ok=True)
+        print(f"aggregate: {file} is unreadable ({type(exc).__name__}: "
+              f"{' '.join(str(exc).split())[:120]}): removed, its points are 'missing'; "
+              "rerun snakemake to recompute it", file=sys.stderr)
+        return None
+    return record
 
 
 PER_SEED = ("phi_j", "phi_j_err", "phi_final", "pressure", "energy", "z_all", "z_backbone",
@@ -122,8 +147,10 @@ PER_SEED = ("phi_j", "phi_j_err", "phi_final", "pressure", "energy", "z_all", "z
 def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Path) -> Path:
     """Combine per-packing files into results/phi_rcp.nc on the configured grid.
 
-    Per-seed observables on (Rr, Xs, seed); a point whose file is absent is NaN with
-    status "missing", one that did not converge keeps its status and NaN phi_J. Over
+    ``config``: the validated config (``validate_config``). Per-seed observables on
+    (Rr, Xs, seed); a point whose file is absent, or unreadable (``read_packing``
+    removes it so that the rerun recomputes it), is NaN with status "missing"; one
+    that did not converge keeps its status and NaN phi_J. Over
     the seeds with status ok: ``phi_j_mean``, ``phi_j_sem`` (standard error),
     ``phi_j_sd``, ``n_ok``; ``delta`` = (mean - mono mean)/mono mean with ``delta_err``
     from the two standard errors (independent samples; mono points give 0 +- 0).
@@ -132,18 +159,19 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
     import numpy as np
     import xarray as xr
 
-    config = validate_config(config)
     grid, n = config["grid"], config["simulation"]["n_particles"]
     rr, xs, seeds = grid["size_ratio"], grid["x_small"], grid["seeds"]
     loaded = {}
+    unreadable = []
     for file in files:
-        with xr.open_dataset(file) as ds:
-            key = (float(ds.Rr[0]), float(ds.Xs[0]), int(ds.seed[0]))
-            loaded[key] = {name: ds[name].values.item() for name in [*PER_SEED, "status"]}
-            loaded[key]["status_reason"] = str(ds["status_reason"].values.item())
+        record = read_packing(file)
+        if record is None:
+            unreadable.append(file)
+            continue
+        loaded[record.pop("point")] = record
     shape = (len(rr), len(xs), len(seeds))
     data = {name: np.full(shape, np.nan) for name in PER_SEED}
-    status = np.full(shape, AGGREGATE_STATUS["missing"], dtype=np.int8)
+    status = np.full(shape, STATUS_FLAGS["missing"], dtype=np.int8)
     reason = np.full(shape, "never ran", dtype=object)
     for a, r in enumerate(rr):
         for b, x in enumerate(xs):
@@ -160,12 +188,9 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
     ds = xr.Dataset({name: (dims, values) for name, values in data.items()},
                     coords={"Rr": rr, "Xs": xs, "seed": seeds})
     ds["status"] = (dims, status)
-    ds["status"].attrs.update({
-        "flag_values": np.array(list(AGGREGATE_STATUS.values()), dtype=np.int8),
-        "flag_meanings": " ".join(k.replace(" ", "_") for k in AGGREGATE_STATUS),
-    })
+    ds["status"].attrs.update(status_attrs())
     ds["status_reason"] = (dims, reason)
-    ok = ds.phi_j.where(ds.status == AGGREGATE_STATUS["ok"])
+    ok = ds.phi_j.where(ds.status == STATUS_FLAGS["ok"])
     ds["n_ok"] = (ok.notnull().sum("seed")).astype(np.int32)
     ds["phi_j_mean"] = ok.mean("seed")
     ds["phi_j_sd"] = ok.std("seed", ddof=1).where(ds.n_ok >= 2)
@@ -195,10 +220,11 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
     ds.attrs.update(provenance_attrs("loosejam: phi_J of binary sphere packings (DEM)", config))
     ds.attrs.update({"n_particles": n, "protocol": config["simulation"]["protocol"],
                      "law": config["simulation"]["law"]})
-    not_ok = int((status != AGGREGATE_STATUS["ok"]).sum())
-    counts = {k: int((status == v).sum()) for k, v in AGGREGATE_STATUS.items()}
-    print(f"aggregate: {status.size} packings on the grid, {not_ok} not ok {counts}",
-          file=sys.stderr)
+    not_ok = int((status != STATUS_FLAGS["ok"]).sum())
+    counts = {k: int((status == v).sum()) for k, v in STATUS_FLAGS.items()}
+    print(f"aggregate: {status.size} packings on the grid, {not_ok} not ok {counts}"
+          + (f"; {len(unreadable)} unreadable files removed (rerun to recompute them)"
+             if unreadable else ""), file=sys.stderr)
     return write_dataset(ds, path)
 
 
@@ -240,8 +266,9 @@ def aggregate_accuracy(config: Mapping[str, Any], files: list[str | Path],
 
     Adds the statistics of ``loosejam.analysis.accuracy`` and the theory's contour
     cost (``loosejam.theory.contour``, fitted closure) and prints the summary lines
-    the README quotes. Raises ConfigError for an invalid config, KeyError for a file
-    of a method or point not in the config.
+    the README quotes. ``config``: the validated config (its simulation, theory and
+    accuracy sections). Raises KeyError for a file of a method or point not in the
+    config.
     """
     import numpy as np
     import xarray as xr
@@ -249,7 +276,6 @@ def aggregate_accuracy(config: Mapping[str, Any], files: list[str | Path],
     from .analysis.accuracy import accuracy_statistics, accuracy_summary
     from .theory.contour import contour_cost
 
-    config = validate_config(config)
     section = config["accuracy"]
     methods = [m["name"] for m in section["methods"]]
     points = [(float(p["size_ratio"]), float(p["x_small"])) for p in section["points"]]
@@ -259,7 +285,7 @@ def aggregate_accuracy(config: Mapping[str, Any], files: list[str | Path],
     shape = (len(methods), n_levels, len(n_values), len(points), len(seeds))
     names = ("phi_j", "phi_j_err", "cpu_seconds", "force_evaluations")
     data = {name: np.full(shape, np.nan) for name in names}
-    status = np.full(shape, AGGREGATE_STATUS["missing"], dtype=np.int8)
+    status = np.full(shape, STATUS_FLAGS["missing"], dtype=np.int8)
     knob_value = np.full((len(methods), n_levels), np.nan)
     for a, method in enumerate(section["methods"]):
         knob_value[a, :len(method["levels"])] = method["levels"]
@@ -284,10 +310,7 @@ def aggregate_accuracy(config: Mapping[str, Any], files: list[str | Path],
                 "point": np.arange(len(points)), "seed": seeds},
     )
     runs["status"] = (dims, status)
-    runs["status"].attrs.update({
-        "flag_values": np.array(list(AGGREGATE_STATUS.values()), dtype=np.int8),
-        "flag_meanings": " ".join(k.replace(" ", "_") for k in AGGREGATE_STATUS),
-    })
+    runs["status"].attrs.update(status_attrs())
     runs["knob_value"] = (("method_name", "level"), knob_value)
     knobs = np.array([m["knob"] for m in section["methods"]], dtype=object)
     runs["knob"] = (("method_name",), knobs)

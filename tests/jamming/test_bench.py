@@ -5,7 +5,7 @@ import re
 import numpy as np
 import pytest
 
-from loosejam.jamming import bench
+from loosejam.bench import jam as bench
 
 
 def _table(capsys, jobs):

@@ -1,4 +1,4 @@
-"""Benchmarks of the jamming protocols: ``python -m loosejam.jamming.bench STUDY``.
+"""Benchmarks of the jamming protocols: ``loosejam bench jam STUDY``.
 
 Studies (each prints one line per packing and name=value summary lines):
 
@@ -22,7 +22,7 @@ Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs")
 ``--bisect-tol`` (compare: the bisection's tolerance), ``--cache DIR`` (compare:
 resumable; finished packings are stored in DIR and not rerun), ``--set KEY=VALUE``
 (cost, physics: a ``ProtocolSettings`` field other than the default's, as for
-``python -m loosejam jam``).
+``loosejam jam``).
 All CPU times are of one thread (``time.process_time``). Results go to stdout, the
 packings' progress lines (at most one per packing every 2 s) to stderr.
 """
@@ -41,10 +41,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..__main__ import _overrides
+from ..config import parse_overrides
 from ..io import source_hash
-from .job import jam_packing
-from .protocols import ProtocolSettings
+from ..jamming.job import jam_packing
+from ..jamming.protocols import ProtocolSettings
+from . import plain_text
 
 NOTCHES = {
     "base": {},
@@ -255,7 +256,8 @@ STUDIES = {"precision": precision, "compare": compare, "cost": cost, "physics": 
 
 def main(argv: list[str] | None = None) -> None:
     """Run one study."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="loosejam bench jam",
+                                     description=plain_text(__doc__.splitlines()[0]))
     parser.add_argument("study", choices=sorted(STUDIES))
     parser.add_argument("--n", type=int, default=1000)
     parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8")
@@ -291,7 +293,7 @@ def main(argv: list[str] | None = None) -> None:
     if args.study not in ("cost", "physics"):
         parser.error(f"--set applies to cost and physics, not {args.study}")
     try:
-        settings = _overrides(args.set)
+        settings = parse_overrides(args.set)
         ProtocolSettings(**settings)  # a bad field or value fails before any work
     except (TypeError, ValueError) as err:
         parser.error(f"--set: {err}")

@@ -1,4 +1,4 @@
-"""Benchmark: ``python -m loosejam.theory.bench [--n 201] [--repeats 7]``.
+"""Benchmark of the theory: ``loosejam bench theory [--n 201] [--repeats 7]``.
 
 Solves phi_RCP for the fitted closure on an n x n (R_r, X_s) grid (R_r linear in
 [0.5, 1], X_s = 0 then log-spaced from 1e-4) and prints name=value lines; the last
@@ -13,14 +13,16 @@ import time
 
 import numpy as np
 
-from .closures import Closure
-from .grid import fine_axes
-from .zaccone import solve_rcp
+from ..theory.closures import Closure
+from ..theory.grid import fine_axes
+from ..theory.zaccone import solve_rcp
+from . import plain_text
 
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its figures."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="loosejam bench theory",
+                                     description=plain_text(__doc__.splitlines()[0]))
     parser.add_argument("--n", type=int, default=201, help="grid points per axis")
     parser.add_argument("--repeats", type=int, default=7, help="timed repeats (median)")
     args = parser.parse_args(argv)

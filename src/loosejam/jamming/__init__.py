@@ -4,7 +4,8 @@
 extrapolate, paper), ``job`` (one job -> one dataset). Uses ``analysis`` and ``dem``.
 """
 
-from .job import STATUS_FLAGS, JamResult, jam_dataset, jam_packing
+from ..io import STATUS_FLAGS
+from .job import JamResult, jam_dataset, jam_packing, summary_line
 from .packing import Composition, composition, initial_state
 from .protocols import PREPARATIONS, PROTOCOLS, ProtocolSettings, run_protocol
 
@@ -20,4 +21,5 @@ __all__ = [
     "jam_dataset",
     "jam_packing",
     "run_protocol",
+    "summary_line",
 ]

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import sys
 import time
 from collections.abc import Mapping
 from typing import Any
@@ -30,9 +29,9 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .job import STATUS_FLAGS
+from ..io import STATUS_FLAGS
 from .packing import composition, initial_state
-from .protocols import ProtocolSettings, run_protocol
+from .protocols import STDERR, ProtocolSettings, run_protocol
 
 #: knobs whose levels come from one run watched along the way (see module docstring).
 PREFIX_KNOBS = {("bisect", "bisect_tol")}
@@ -64,7 +63,7 @@ def _record(value: dict[str, np.ndarray], index: int,
 
 def accuracy_runs(
     method: Mapping[str, Any], base: Mapping[str, Any], n_particles: int,
-    size_ratio: float, x_small: float, seed: int, progress=sys.stderr,
+    size_ratio: float, x_small: float, seed: int, progress=STDERR,
 ) -> xr.Dataset:
     """phi_J of one start at every level of ``method``; a Dataset on dimension ``level``.
 

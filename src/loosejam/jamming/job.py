@@ -2,15 +2,17 @@
 
 This is the unit the pipeline fans out. ``jam_packing`` is the pure-ish core (it
 only reads the clock), ``jam_dataset`` turns its result into the netCDF layout of
-``loosejam.io`` with length-1 dimensions (Rr, Xs, seed), so that the aggregate is one
-``xarray.combine_by_coords``.
+``loosejam.io`` with length-1 dimensions (Rr, Xs, seed), ``summary_line`` the one
+line a finished packing leaves on the terminal. The aggregate
+(``loosejam.workflow.aggregate``) places each file on the configured grid by its
+coordinates, so that mono-equivalent grid points share one packing and a missing
+or unreadable file becomes a NaN point with status "missing".
 """
 
 from __future__ import annotations
 
 import json
 import math
-import sys
 import time
 from dataclasses import asdict, dataclass
 
@@ -19,11 +21,9 @@ import xarray as xr
 
 from ..analysis import PackingObservables, packing_observables, species_from_diameters
 from ..dem import State
+from ..io import STATUS_FLAGS, status_attrs
 from .packing import Composition, composition, initial_state
-from .protocols import Outcome, ProtocolSettings, run_protocol
-
-#: status flags of a packing (netCDF flag_values / flag_meanings).
-STATUS_FLAGS = {"ok": 0, "not converged": 1, "failed": 2}
+from .protocols import STDERR, Outcome, ProtocolSettings, run_protocol
 
 
 @dataclass
@@ -52,9 +52,12 @@ def _observables(state: State) -> PackingObservables:
 
 def jam_packing(
     size_ratio: float, x_small: float, seed: int, n_particles: int,
-    settings: ProtocolSettings | None = None, progress=sys.stderr,
+    settings: ProtocolSettings | None = None, progress=STDERR,
 ) -> JamResult:
     """Generate the packing of (R_r, X_s, seed) and locate phi_J with ``settings``.
+
+    ``progress``: stream of the protocol's progress lines (at most one per 2 s;
+    STDERR: sys.stderr at call time; None: none).
 
     Raises ValueError for bad input (before any work); a packing that does not
     converge within its budget comes back with status "not converged" instead.
@@ -102,11 +105,8 @@ def jam_dataset(result: JamResult, save_positions: bool = False) -> xr.Dataset:
     data["status_reason"] = (dims, np.full((1, 1, 1), out.reason or "", dtype=object))
     coords = {"Rr": [result.comp.size_ratio], "Xs": [result.comp.x_small], "seed": [result.seed]}
     ds = xr.Dataset(data, coords=coords)
-    ds["status"].attrs.update(
-        {"flag_values": np.array(list(STATUS_FLAGS.values()), dtype=np.int8),
-         "flag_meanings": " ".join(k.replace(" ", "_") for k in STATUS_FLAGS)}
-    )
     ds["status"] = ds["status"].astype(np.int8)
+    ds["status"].attrs.update(status_attrs())
     if save_positions:
         state = out.state
         ds["positions"] = (("particle", "spatial"), state.positions)
@@ -119,3 +119,18 @@ def jam_dataset(result: JamResult, save_positions: bool = False) -> xr.Dataset:
         "settings_json": json.dumps(asdict(s), sort_keys=True, default=str),
     })
     return ds
+
+
+def summary_line(result: JamResult) -> str:
+    """The one line a finished packing leaves: point, seed, N, status, phi_J, cost.
+
+    ``[jam] Rr=0.8500 Xs=0.1000 seed=3 N=5000: ok phi_J=0.6412345 +- 1.2e-06
+    cpu=41.2s evals=1234567`` (phi_J dimensionless, CPU seconds of one thread, force
+    evaluations), then the reason for a status other than ok or for minimisations
+    that hit max_steps.
+    """
+    comp, out = result.comp, result.outcome
+    line = (f"[jam] Rr={comp.size_ratio:.4f} Xs={comp.x_small:.4f} seed={result.seed} "
+            f"N={comp.n_particles}: {out.status} phi_J={out.phi_j:.7f} +- {out.phi_j_err:.1e} "
+            f"cpu={result.cpu_seconds:.1f}s evals={result.force_evaluations}")
+    return f"{line} ({out.reason})" if out.reason else line

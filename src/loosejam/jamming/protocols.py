@@ -22,7 +22,7 @@ below ``energy_tol`` (1e-16 eps), *jammed* when FIRE converges on forces
   its first jammed state.
 * ``paper``: the paper's rule as written: uniaxial compression along z in strain
   steps with a minimisation each, until Z over all particles (rattlers included)
-  reaches ``z_target`` = 6; phi is interpolated linearly in Z between the last two
+  reaches ``paper_z_target`` = 6; phi is interpolated linearly in Z between the last two
   steps. It is offered to measure its bias, not as a definition of phi_J.
 
 Units: packing fractions dimensionless; pressure in eps/d_l^3; energies in eps.
@@ -33,11 +33,12 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
 
+from ..config import check_protocol_settings, settings_defaults
 from ..dem import MinimiseResult, Scene, State, contacts, minimise
 from .packing import set_phi
 
@@ -45,70 +46,64 @@ PROTOCOLS = ("extrapolate", "bisect", "paper")
 PREPARATIONS = ("quench", "compress")
 
 
+#: Every field's default, read from the config schema (its one definition).
+_DEFAULTS = settings_defaults()
+#: alpha in p ~ (phi - phi_J)^alpha and F ~ h^alpha of each contact law (O'Hern 2003).
+FORCE_EXPONENT = {"hertz": 1.5, "harmonic": 1.0}
+#: the law whose units ``pressure_floor`` is given in.
+_FLOOR_LAW = "hertz"
+
+
 @dataclass(frozen=True)
 class ProtocolSettings:
-    """Every knob of the jamming protocols, with the defaults the README justifies.
+    """Every knob of the jamming protocols.
+
+    Types, ranges, defaults and a description of each field are in the config schema
+    (``simulation.protocol_settings`` plus ``law`` and ``protocol`` of
+    ``loosejam/schemas/config.schema.yaml``), their one definition: the defaults here
+    are read from it, and ``__post_init__`` checks the schema's rules
+    (``loosejam.config.check_protocol_settings``).
 
     Minimiser: ``force_tol`` (relative to the mean contact force), ``energy_tol``
     (per particle, eps), ``max_steps`` per minimisation, ``max_force_evaluations``
-    in total (the budget; past it the packing is "not converged").
+    in total (the budget; past it the packing is "not converged"), ``skin``,
+    ``adaptive_dt``, ``dt_factor``, ``fire`` (FIRE parameters).
     Start: ``phi_start``. Compression (bisect, compress preparation): ``dphi_start``,
     ``bisect_tol``. Extrapolation: ``preparation``, ``quench_phi``,
     ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``.
-    Paper rule: ``strain_step`` (relative change of L_z per step), ``z_target``.
+    Paper rule: ``strain_step`` (relative change of L_z per step), ``paper_z_target``.
 
     Raises ValueError naming the field for an out-of-range value.
     """
 
-    protocol: str = "extrapolate"
-    law: str = "hertz"
-    phi_start: float = 0.55
-    force_tol: float = 1e-7
-    energy_tol: float = 1e-16
-    max_steps: int = 50_000
-    max_force_evaluations: int = 20_000_000
-    skin: float = 0.3
+    protocol: str = _DEFAULTS["protocol"]
+    law: str = _DEFAULTS["law"]
+    phi_start: float = _DEFAULTS["phi_start"]
+    force_tol: float = _DEFAULTS["force_tol"]
+    energy_tol: float = _DEFAULTS["energy_tol"]
+    max_steps: int = _DEFAULTS["max_steps"]
+    max_force_evaluations: int = _DEFAULTS["max_force_evaluations"]
+    skin: float = _DEFAULTS["skin"]
     # compression (bisect and the 'compress' preparation)
-    dphi_start: float = 2e-3
-    bisect_tol: float = 2e-5
+    dphi_start: float = _DEFAULTS["dphi_start"]
+    bisect_tol: float = _DEFAULTS["bisect_tol"]
     # extrapolation
-    preparation: str = "quench"
-    quench_phi: float = 0.68
-    pressure_floor: float = 5e-7
-    steps_per_decade: int = 3
-    fit_decades: float = 1.0
-    max_dphi: float = 0.01
+    preparation: str = _DEFAULTS["preparation"]
+    quench_phi: float = _DEFAULTS["quench_phi"]
+    pressure_floor: float = _DEFAULTS["pressure_floor"]
+    steps_per_decade: int = _DEFAULTS["steps_per_decade"]
+    fit_decades: float = _DEFAULTS["fit_decades"]
+    max_dphi: float = _DEFAULTS["max_dphi"]
     # paper rule
-    strain_step: float = 2e-4
-    z_target: float = 6.0
+    strain_step: float = _DEFAULTS["strain_step"]
+    paper_z_target: float = _DEFAULTS["paper_z_target"]
     # FIRE time step scaled to the contact stiffness (see Driver.minimise)
-    adaptive_dt: bool = True
-    dt_factor: float = 0.025
-    fire: dict[str, Any] = field(default_factory=dict)
+    adaptive_dt: bool = _DEFAULTS["adaptive_dt"]
+    dt_factor: float = _DEFAULTS["dt_factor"]
+    fire: dict[str, Any] = field(default_factory=lambda: dict(_DEFAULTS["fire"]))
 
     def __post_init__(self) -> None:
-        if self.protocol not in PROTOCOLS:
-            raise ValueError(f"protocol={self.protocol!r}: must be one of {PROTOCOLS}")
-        if self.preparation not in PREPARATIONS:
-            raise ValueError(f"preparation={self.preparation!r}: must be one of {PREPARATIONS}")
-        if self.law not in ("hertz", "harmonic"):
-            raise ValueError(f"law={self.law!r}: must be 'hertz' or 'harmonic'")
-        for name in ("phi_start", "quench_phi"):
-            value = getattr(self, name)
-            if not (0.0 < value < 1.0):
-                raise ValueError(f"{name}={value!r}: must lie in (0, 1)")
-        for name in ("force_tol", "dphi_start", "bisect_tol", "pressure_floor",
-                     "fit_decades", "max_dphi", "strain_step", "z_target", "skin",
-                     "dt_factor"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name}={value!r}: must be a finite number > 0")
-        for name in ("max_steps", "max_force_evaluations", "steps_per_decade"):
-            value = getattr(self, name)
-            if int(value) != value or value < 1:
-                raise ValueError(f"{name}={value!r}: must be an integer >= 1")
-        if not (0.0 <= self.energy_tol):
-            raise ValueError(f"energy_tol={self.energy_tol!r}: must be >= 0")
+        check_protocol_settings(asdict(self))
 
     @classmethod
     def from_mapping(cls, values: dict[str, Any]) -> ProtocolSettings:
@@ -127,18 +122,50 @@ class ProtocolSettings:
     def law_pressure_floor(self) -> float:
         """The floor for this law: ``pressure_floor`` is in Hertz units.
 
-        Hertz p ~ h^(3/2), harmonic p ~ h: the harmonic floor with the same overlap
-        scale h is pressure_floor^(2/3). (A harmonic floor of 3e-7 would ask FIRE for
-        forces below the round-off of positions, ~1e-15 d_l times a stiffness of 1.)
+        p ~ h^alpha (``force_exponent``): the floor with the same overlap scale h is
+        pressure_floor^(alpha / alpha_Hertz), i.e. pressure_floor^(2/3) for harmonic
+        contacts. (A harmonic floor of 3e-7 would ask FIRE for forces below the
+        round-off of positions, ~1e-15 d_l times a stiffness of 1.)
         """
-        if self.law == "hertz":
-            return self.pressure_floor
-        return self.pressure_floor ** (2.0 / 3.0)
+        return self.pressure_floor ** (self.force_exponent / FORCE_EXPONENT[_FLOOR_LAW])
 
     @property
     def force_exponent(self) -> float:
         """alpha in p ~ (phi - phi_J)^alpha: 3/2 for Hertz, 1 for harmonic."""
-        return 1.5 if self.law == "hertz" else 1.0
+        return FORCE_EXPONENT[self.law]
+
+    def contact_stiffness(self, mean_force: float) -> float:
+        """dF/dh at the overlap where the contact force is ``mean_force`` (eps/d_l).
+
+        F = h^alpha gives k = alpha F^((alpha - 1)/alpha): 1.5 F^(1/3) for Hertz,
+        1 for harmonic contacts (eps/d_l^2).
+        """
+        alpha = self.force_exponent
+        return alpha * mean_force ** ((alpha - 1.0) / alpha)
+
+
+class _Stderr:
+    """The ``progress`` default: ``sys.stderr`` as it is when the protocol runs.
+
+    A default ``progress=sys.stderr`` would bind the stream at import time, so a
+    script that points ``sys.stderr`` at its log after importing loosejam would
+    still print to the terminal.
+    """
+
+    def __repr__(self) -> str:
+        return "STDERR"
+
+
+#: ``progress=STDERR``: progress lines to sys.stderr, looked up at call time.
+STDERR = _Stderr()
+
+
+def progress_stream(progress):
+    """The stream ``progress`` stands for: sys.stderr now for STDERR, else itself.
+
+    None means no progress lines.
+    """
+    return sys.stderr if progress is STDERR else progress
 
 
 class BudgetExceeded(RuntimeError):
@@ -161,7 +188,7 @@ class Outcome:
 class Driver:
     """Runs minimisations for one protocol and keeps the books (budget, progress)."""
 
-    def __init__(self, settings: ProtocolSettings, label: str = "", progress=sys.stderr):
+    def __init__(self, settings: ProtocolSettings, label: str = "", progress=STDERR):
         self.settings = settings
         self.scene = Scene.from_config(
             {"law": settings.law, "skin": settings.skin, "fire": dict(settings.fire)}
@@ -170,7 +197,7 @@ class Driver:
         self.minimisations = 0
         self.unconverged = 0
         self.label = label
-        self._progress = progress
+        self._progress = progress_stream(progress)
         self._last_report = -math.inf
 
     def _scene_for(self, force_hint: float | None) -> Scene:
@@ -184,7 +211,7 @@ class Driver:
         s = self.settings
         if not s.adaptive_dt or "dt_start" in s.fire or force_hint is None or force_hint <= 0:
             return self.scene
-        stiffness = 1.5 * force_hint ** (1.0 / 3.0) if s.law == "hertz" else 1.0
+        stiffness = s.contact_stiffness(force_hint)
         dt_start = min(max(s.dt_factor / math.sqrt(stiffness), 0.02), 2.0)
         fire = replace(self.scene.fire, dt_start=dt_start)
         return replace(self.scene, fire=fire)
@@ -367,10 +394,12 @@ def decompress_and_fit(
 
 
 def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
-                 progress=sys.stderr, on_bracket=None) -> tuple[Outcome, Driver]:
+                 progress=STDERR, on_bracket=None) -> tuple[Outcome, Driver]:
     """Run ``settings.protocol`` on the random start ``state`` (modified in place).
 
     ``on_bracket``: passed to ``bisect`` for the bisect protocol (ignored otherwise).
+    ``progress``: stream of the progress lines (STDERR: sys.stderr at call time; None:
+    none).
 
     Returns the Outcome and the Driver (which counts force evaluations). Never raises
     for a packing that does not converge: the Outcome then has status
@@ -448,7 +477,8 @@ def z_all_particles(state: State) -> float:
 
 
 def uniaxial_to_z(driver: Driver, state: State, start: MinimiseResult) -> Outcome:
-    """The paper's rule: compress L_z in strain steps until Z (all particles) >= z_target."""
+    """The paper's rule: compress L_z in strain steps until Z (all particles) reaches
+    ``paper_z_target``."""
     s = driver.settings
     z_prev, phi_prev = z_all_particles(state), state.phi
     result = start
@@ -460,8 +490,8 @@ def uniaxial_to_z(driver: Driver, state: State, start: MinimiseResult) -> Outcom
         result = driver.minimise(state, decide=True)  # quasi-static: fully relaxed
         z_now = z_all_particles(state)
         driver.report("uniaxial", state, result)
-        if z_now >= s.z_target:
-            frac = (s.z_target - z_prev) / (z_now - z_prev) if z_now > z_prev else 1.0
+        if z_now >= s.paper_z_target:
+            frac = (s.paper_z_target - z_prev) / (z_now - z_prev) if z_now > z_prev else 1.0
             phi = phi_prev + frac * (state.phi - phi_prev)
             return Outcome(phi, 0.5 * (state.phi - phi_prev), state, result)
         z_prev, phi_prev = z_now, state.phi

@@ -45,11 +45,14 @@ properties:
         items: {type: number, minimum: 0, maximum: 1}
         default: [0.0, 0.02, 0.05, 0.10, 0.15, 0.20, 0.30, 0.50, 0.70, 1.0]
       seeds:
-        description: Random seeds of the initial configurations (one packing per seed).
+        description: >
+          Random seeds of the initial configurations (one packing per seed), integers
+          0 <= seed <= 2147483647 (2^31 - 1: a packing file stores the seed as a
+          32-bit integer, CF-1.8 has no 64-bit integers).
         type: array
         minItems: 1
         uniqueItems: true
-        items: {type: integer, minimum: 0}
+        items: {type: integer, minimum: 0, maximum: 2147483647}
         default: [1, 2, 3, 4, 5]
   simulation:
     description: >
@@ -75,39 +78,75 @@ properties:
         enum: [extrapolate, bisect, paper]
         default: extrapolate
       protocol_settings:
-        description: Precision and preparation knobs of the protocol (defaults as in the package).
+        description: >
+          Precision and preparation knobs of the protocol. This block is the one
+          definition of every field of loosejam.jamming.ProtocolSettings besides law
+          and protocol (above): its type, range and default (the dataclass reads its
+          defaults from here; a test keeps the two field by field in step).
         type: object
         additionalProperties: false
         default: {}
         properties:
-          preparation: {type: string, enum: [quench, compress], default: quench,
-                        description: "extrapolate: quench to quench_phi, or compress to first jam"}
           phi_start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.55,
-                      description: Packing fraction of the random start}
-          quench_phi: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.68,
-                       description: "extrapolate/quench: packing fraction quenched to"}
+                      description: Packing fraction of the random start (all protocols)}
           force_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-7,
                       description: FIRE stops at max force < force_tol x mean contact force}
           energy_tol: {type: number, minimum: 0, default: 1.0e-16,
-                       description: Energy per particle below which a state is unjammed}
-          pressure_floor: {type: number, exclusiveMinimum: 0, default: 5.0e-7,
-                           description: "extrapolate: lowest pressure of the decompression"}
-          fit_decades: {type: number, exclusiveMinimum: 0, default: 1.0,
-                        description: "extrapolate: decades of pressure above the floor fitted"}
-          steps_per_decade: {type: integer, minimum: 1, default: 3,
-                             description: "extrapolate: decompression steps per pressure decade"}
-          max_dphi: {type: number, exclusiveMinimum: 0, default: 0.01,
-                     description: "extrapolate: largest decompression step in phi"}
-          dphi_start: {type: number, exclusiveMinimum: 0, default: 2.0e-3,
-                       description: "bisect/compress: first compression step in phi"}
-          bisect_tol: {type: number, exclusiveMinimum: 0, default: 2.0e-5,
-                       description: "bisect: stop when the bracket is narrower than this"}
-          strain_step: {type: number, exclusiveMinimum: 0, default: 2.0e-4,
-                        description: "paper: relative compression of L_z per step once jammed"}
+                       description: "Energy per particle (eps) below which a state is unjammed"}
           max_steps: {type: integer, minimum: 1, default: 50000,
                       description: FIRE iterations allowed per minimisation}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
                                   description: Budget per packing; past it status is not converged}
+          skin: {type: number, exclusiveMinimum: 0, default: 0.3,
+                 description: "Verlet-list skin (d_l): pairs closer than sigma_ij + skin are listed"}
+          dphi_start: {type: number, exclusiveMinimum: 0, default: 2.0e-3,
+                       description: "bisect/compress: first compression step in phi"}
+          bisect_tol: {type: number, exclusiveMinimum: 0, default: 2.0e-5,
+                       description: "bisect: stop when the bracket is narrower than this"}
+          preparation: {type: string, enum: [quench, compress], default: quench,
+                        description: "extrapolate: quench to quench_phi, or compress to first jam"}
+          quench_phi: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.68,
+                       description: "extrapolate/quench: packing fraction quenched to (>= phi_start)"}
+          pressure_floor: {type: number, exclusiveMinimum: 0, default: 5.0e-7,
+                           description: "extrapolate: lowest pressure of the decompression (Hertz units, eps d_l^-3)"}
+          steps_per_decade: {type: integer, minimum: 1, default: 3,
+                             description: "extrapolate: decompression steps per pressure decade"}
+          fit_decades: {type: number, exclusiveMinimum: 0, default: 1.0,
+                        description: "extrapolate: decades of pressure above the floor fitted"}
+          max_dphi: {type: number, exclusiveMinimum: 0, default: 0.01,
+                     description: "extrapolate: largest decompression step in phi"}
+          strain_step: {type: number, exclusiveMinimum: 0, default: 2.0e-4,
+                        description: "paper: relative compression of L_z per step once jammed"}
+          paper_z_target:
+            type: number
+            exclusiveMinimum: 0
+            default: 6.0
+            description: >
+              paper: contact number over all particles (rattlers included) at which the
+              paper's uniaxial rule stops (not theory.z_target, the theory's RCP condition)
+          adaptive_dt: {type: boolean, default: true,
+                        description: "FIRE time step scaled to the contact stiffness (unless fire.dt_start is set)"}
+          dt_factor: {type: number, exclusiveMinimum: 0, default: 0.025,
+                      description: "adaptive_dt: dt_start = dt_factor / sqrt(stiffness), in t0"}
+          fire:
+            description: >
+              FIRE 2.0 parameters (loosejam.dem.FireParams; Guenole et al. 2020); a key
+              left out keeps the engine's default (LAMMPS's min_style fire). Times in t0.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              dt_start: {type: number, exclusiveMinimum: 0, description: "First time step (turns adaptive_dt off)"}
+              dt_max: {type: number, exclusiveMinimum: 0, description: "Largest time step (default 10 dt_start)"}
+              dt_min: {type: number, exclusiveMinimum: 0, description: "Smallest time step (default 0.02 dt_start)"}
+              n_delay: {type: integer, minimum: 0, description: "Steps before dt may grow"}
+              f_inc: {type: number, exclusiveMinimum: 0, description: "Time step growth factor"}
+              f_dec: {type: number, exclusiveMinimum: 0, maximum: 1, description: "Time step cut on an uphill step"}
+              alpha_start: {type: number, exclusiveMinimum: 0, maximum: 1, description: "Initial velocity mixing"}
+              f_alpha: {type: number, exclusiveMinimum: 0, maximum: 1, description: "Mixing decay factor"}
+              max_uphill: {type: integer, minimum: 0, description: "Consecutive uphill steps before FIRE stops"}
+              initial_delay: {type: boolean, description: "No dt decrease during the first n_delay steps"}
+              max_displacement: {type: number, exclusiveMinimum: 0, description: "Largest move per step (d_l)"}
       save_positions:
         description: >
           Grid points whose final positions are stored (Figure 2 needs R_r = 0.85 at the
@@ -234,7 +273,7 @@ properties:
             n_particles: {type: array, minItems: 1, uniqueItems: true,
                           items: {type: integer, minimum: 2}}
             seeds: {type: array, minItems: 2, uniqueItems: true,
-                    items: {type: integer, minimum: 0}}
+                    items: {type: integer, minimum: 0, maximum: 2147483647}}
         default:
           - name: extrapolate
             protocol: extrapolate
