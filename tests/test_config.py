@@ -128,6 +128,10 @@ def test_schema_and_protocol_settings_agree_field_by_field():
     from loosejam.dem.scene import FireParams
 
     assert sorted(schema["fire"]["properties"]) == sorted(f.name for f in fields(FireParams))
+    # the config's law default is the engine's
+    from loosejam.dem.laws import DEFAULT_LAW
+
+    assert schema["law"]["default"] == DEFAULT_LAW
     # the filled config's simulation section is the package's defaults
     simulation = validate_config({})["simulation"]
     assert ProtocolSettings.from_mapping(

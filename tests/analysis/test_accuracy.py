@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 
 from loosejam.analysis.accuracy import (
+    PAPER_DEPTH,
     accuracy_statistics,
     accuracy_summary,
     fit_power_law,
     protocol_error,
-    seeds_for_depth,
+    seeds_for_n_sigma,
 )
-from loosejam.analysis.valley import seeds_for_3_sigma
 
 from ..accuracy_data import DELTA, N_VALUES, OMEGA, PHI_MONO, PREFACTOR, synthetic_runs
 
@@ -37,13 +37,15 @@ def test_power_law_fit_needs_two_points():
     assert omega == pytest.approx(0.5) and math.isnan(omega_err)
 
 
-def test_seeds_for_depth_matches_the_valley_formula():
-    # valley.seeds_for_3_sigma: two points of equal scatter sd; here sd_delta.
-    sd, phi = 5e-4, 0.64
-    assert seeds_for_depth(math.sqrt(2) * sd / phi, 1.7e-3) == seeds_for_3_sigma(1.7e-3, sd, phi)
-    assert seeds_for_depth(1e-3, 1.7e-3) == 4  # (3e-3/1.7e-3)^2 = 3.11 -> 4
-    with pytest.raises(ValueError, match="sd_delta"):
-        seeds_for_depth(0.0)
+def test_seeds_for_n_sigma_value_sign_and_bad_arguments():
+    assert PAPER_DEPTH == -1.7e-3  # the paper's Delta, one sign
+    assert seeds_for_n_sigma(1e-3, 1.7e-3) == 4  # (3e-3/1.7e-3)^2 = 3.11 -> 4
+    assert seeds_for_n_sigma(1e-3) == seeds_for_n_sigma(1e-3, 1.7e-3)  # |depth| counts
+    assert seeds_for_n_sigma(1e-3, n_sigma=2.0) == 2  # (2e-3/1.7e-3)^2 = 1.38 -> 2
+    for args, name in [((0.0,), "sd_delta"), ((1e-3, 0.0), "depth"),
+                       ((1e-3, 1e-3, -1.0), "n_sigma")]:
+        with pytest.raises(ValueError, match=name):
+            seeds_for_n_sigma(*args)
 
 
 def test_protocol_error_is_zero_at_the_reference_and_the_offset_elsewhere():

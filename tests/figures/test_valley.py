@@ -7,7 +7,7 @@ from loosejam.analysis import (
     deepest_point,
     mono_equivalent,
     pooled_sd,
-    seeds_for_3_sigma,
+    seeds_for_n_sigma,
     valley_verdict,
     verdict_summary,
 )
@@ -66,18 +66,15 @@ def test_all_failed_aggregate_gives_an_empty_verdict_not_an_error():
 
 @pytest.mark.parametrize(("depth", "sd", "phi"), [(1.7e-3, 2e-3, 0.64), (-1.7e-3, 1.3e-4, 0.64),
                                                   (5e-4, 3.5e-3, 0.639)])
-def test_seeds_for_3_sigma_is_the_smallest_n_that_resolves_the_depth(depth, sd, phi):
-    n = seeds_for_3_sigma(depth, sd, phi)
+def test_seeds_for_n_sigma_is_the_smallest_n_that_resolves_the_depth(depth, sd, phi):
+    # two independent means of n seeds at per-seed scatter sd: sd_Delta = sqrt(2) sd/phi
+    n = seeds_for_n_sigma(np.sqrt(2.0) * sd / phi, depth)
     resolved = 3.0 * sd * np.sqrt(2.0 / n) / phi
     assert resolved <= abs(depth) * (1 + 1e-12)
     if n > 2:
         assert 3.0 * sd * np.sqrt(2.0 / (n - 1)) / phi > abs(depth)
 
 
-def test_seeds_for_3_sigma_value_and_bad_arguments():
+def test_seeds_for_n_sigma_value_in_the_verdict_summary():
     # n = 2 (3 * 2e-3 / (0.64 * 1.7e-3))^2 = 60.8 -> 61
-    assert seeds_for_3_sigma(-1.7e-3, 2e-3, 0.64) == 61
-    for args, name in [((0.0, 1e-3, 0.64), "depth"), ((1e-3, 0.0, 0.64), "sd"),
-                       ((1e-3, 1e-3, -1.0), "phi_mono")]:
-        with pytest.raises(ValueError, match=name):
-            seeds_for_3_sigma(*args)
+    assert seeds_for_n_sigma(np.sqrt(2.0) * 2e-3 / 0.64, -1.7e-3) == 61

@@ -13,6 +13,7 @@ per packing in one dataclass), ``lattices`` (FCC, HCP, ideal gas for tests),
 Welch t-tests, seeds needed).
 """
 
+from .accuracy import seeds_for_n_sigma
 from .contacts import (
     backbone_contacts,
     coordination,
@@ -53,7 +54,6 @@ from .valley import (
     deepest_point,
     mono_equivalent,
     pooled_sd,
-    seeds_for_3_sigma,
     valley_verdict,
     verdict_summary,
 )
@@ -87,7 +87,7 @@ __all__ = [
     "pooled_sd",
     "rattlers_per_species",
     "remove_rattlers",
-    "seeds_for_3_sigma",
+    "seeds_for_n_sigma",
     "shell_edges",
     "shell_volumes",
     "species_from_diameters",

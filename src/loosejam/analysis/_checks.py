@@ -9,29 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
+# Boxes and positions are checked by the engine's own helpers, the one definition
+# (analysis may import dem, never the other way).
+from ..dem.state import as_box, as_positions
 
-def as_box(box) -> np.ndarray:
-    """Return the periodic box as a float64 array of 3 edge lengths (units d_l).
-
-    A float means a cubic box. Raises ValueError if ``box`` is not a positive finite
-    scalar or a sequence of 3 positive finite numbers.
-    """
-    arr = np.asarray(box, dtype=np.float64)
-    if arr.ndim == 0:
-        arr = np.full(3, float(arr))
-    if arr.shape != (3,) or not np.all(np.isfinite(arr)) or np.any(arr <= 0.0):
-        raise ValueError(f"box must be a positive length or 3 positive lengths, got {box!r}")
-    return arr
-
-
-def as_positions(positions, name: str = "positions") -> np.ndarray:
-    """Return positions as a float64 (N, 3) array; ValueError naming ``name`` otherwise."""
-    arr = np.asarray(positions, dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[1] != 3:
-        raise ValueError(f"{name} must have shape (N, 3), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite")
-    return arr
+__all__ = ["as_box", "as_count", "as_labels", "as_mask", "as_pairs", "as_positions",
+           "as_separations"]
 
 
 def as_count(n, name: str, minimum: int = 0) -> int:

@@ -28,8 +28,10 @@ import math
 import numpy as np
 import xarray as xr
 
-#: |Delta| the paper claims for the valley (its -1.7e-3), the depth to resolve.
-PAPER_DEPTH = 1.7e-3
+#: The paper's valley depth: Delta = (phi_J^b - phi_J^m)/phi_J^m = -1.7e-3 (Figure 1b;
+#: negative: the binary packing is looser than the mono one). The one constant of
+#: loosejam; resolving the valley means resolving |PAPER_DEPTH|.
+PAPER_DEPTH = -1.7e-3
 
 
 def reference_level(knob_value: xr.DataArray) -> xr.DataArray:
@@ -76,17 +78,22 @@ def fit_power_law(n_particles, scatter, scatter_err) -> tuple[float, float, floa
     return float(coef[1]), omega_err, float(math.exp(coef[0]))
 
 
-def seeds_for_depth(sd_delta: float, depth: float = PAPER_DEPTH, n_sigma: float = 3.0) -> int:
-    """Seeds per point that make |Delta| = ``depth`` an ``n_sigma`` result.
+def seeds_for_n_sigma(sd_delta: float, depth: float = PAPER_DEPTH, n_sigma: float = 3.0) -> int:
+    """Seeds per point that make a valley of depth ``depth`` an ``n_sigma`` result.
 
     ``sd_delta``: per-seed standard deviation of Delta (sqrt(w_b^2 + w_m^2)/phi_m for
-    independent samples): n = (n_sigma sd_delta/depth)^2, rounded up, at least 2.
-    Raises ValueError unless all three are positive and finite.
+    independent samples of scatter w_b, w_m; sqrt(2) w/phi_m for equal scatter). The
+    standard error of Delta from n seeds is sd_delta/sqrt(n), so
+    n = (n_sigma sd_delta/|depth|)^2, rounded up, at least 2 (the fewest with a
+    scatter). ``depth``: Delta of the valley (its sign does not matter).
+    Raises ValueError unless sd_delta, n_sigma > 0 and depth != 0 (all finite).
     """
-    for name, v in (("sd_delta", sd_delta), ("depth", depth), ("n_sigma", n_sigma)):
+    for name, v in (("sd_delta", sd_delta), ("n_sigma", n_sigma)):
         if not (np.isfinite(v) and v > 0):
             raise ValueError(f"{name} must be positive and finite, got {v!r}")
-    return max(2, math.ceil((n_sigma * sd_delta / depth) ** 2 - 1e-9))
+    if not (np.isfinite(depth) and depth != 0.0):
+        raise ValueError(f"depth must be finite and non-zero, got {depth!r}")
+    return max(2, math.ceil((n_sigma * sd_delta / abs(depth)) ** 2 - 1e-9))
 
 
 def accuracy_statistics(runs: xr.Dataset, strategy_method: str, strategy_level: int) -> xr.Dataset:
@@ -141,7 +148,7 @@ def accuracy_statistics(runs: xr.Dataset, strategy_method: str, strategy_level: 
             runs.n_particles.values, w.values, out.phi_j_sd_err.sel(pick).isel(point=p).values)
         out["omega"][p], out["omega_err"][p], out["scatter_prefactor"][p] = (
             omega, omega_err, prefactor)
-    seeds = [seeds_for_depth(float(s)) if np.isfinite(s) and s > 0 else -1 for s in sd.values]
+    seeds = [seeds_for_n_sigma(float(s)) if np.isfinite(s) and s > 0 else -1 for s in sd.values]
     out["seeds_for_3_sigma"] = (("n_particles",), np.array(seeds, dtype=np.int32))
     # Delta needs the mono and the binary point: each seed costs both.
     pair_cost = runs.cpu_seconds.sel(pick).mean("seed").sum("point")

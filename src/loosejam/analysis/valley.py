@@ -18,16 +18,19 @@ All quantities are dimensionless. Pure functions: datasets in, datasets out.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 from scipy import stats
 
+from .accuracy import PAPER_DEPTH, seeds_for_n_sigma
+from .composition import is_mono_equivalent
+
 #: status flag of a converged packing in the aggregate (loosejam.workflow).
 STATUS_OK = 0
-#: the paper's valley depth Delta and its per-configuration standard deviation of phi_RCP.
-PAPER_DEPTH = -1.7e-3
+#: the paper's per-configuration standard deviation of phi_RCP (its depth: PAPER_DEPTH).
 PAPER_SD = 1.3e-4
 
 
@@ -39,9 +42,8 @@ def mono_equivalent(phi_rcp: xr.Dataset) -> xr.DataArray:
     attribute, the points where the aggregate wrote Delta = 0 +- 0 exactly.
     """
     if "n_particles" in phi_rcp.attrs:
-        n = int(phi_rcp.attrs["n_particles"])
-        n_small = np.minimum(n, np.floor(phi_rcp.Xs * n + 0.5))
-        mono = (phi_rcp.Rr == 1.0) | (n_small == 0) | (n_small == n)
+        mono = xr.apply_ufunc(is_mono_equivalent, int(phi_rcp.attrs["n_particles"]),
+                              phi_rcp.Rr, phi_rcp.Xs)
         return mono.transpose("Rr", "Xs")
     return (phi_rcp.delta == 0.0) & (phi_rcp.delta_err == 0.0)
 
@@ -154,22 +156,9 @@ def pooled_sd(verdict: xr.Dataset) -> float:
     return float(np.sqrt(np.sum((n[good] - 1) * sd[good] ** 2) / np.sum(n[good] - 1)))
 
 
-def seeds_for_3_sigma(depth: float, sd: float, phi_mono: float, n_sigma: float = 3.0) -> int:
-    """Seeds per point that make a valley of depth |Delta| an ``n_sigma`` difference.
-
-    Two independent means of n seeds each at per-seed scatter ``sd`` (units of phi):
-    n_sigma * sd * sqrt(2/n) / phi_mono = |Delta|, so n = 2 (n_sigma sd/(phi_mono
-    |Delta|))^2, rounded up (at least 2, the fewest that have a scatter).
-
-    Raises ValueError unless depth != 0, sd > 0, phi_mono > 0, n_sigma > 0 (finite).
-    """
-    for name, value in (("sd", sd), ("phi_mono", phi_mono), ("n_sigma", n_sigma)):
-        if not (np.isfinite(value) and value > 0.0):
-            raise ValueError(f"{name} must be positive and finite, got {value!r}")
-    if not (np.isfinite(depth) and depth != 0.0):
-        raise ValueError(f"depth must be finite and non-zero, got {depth!r}")
-    n = 2.0 * (n_sigma * sd / (phi_mono * abs(depth))) ** 2
-    return max(2, int(np.ceil(n - 1e-9)))
+def _seeds_for_paper_depth(sd: float, phi_mono: float) -> int:
+    # two independent means of n seeds at per-seed scatter sd: sd_Delta = sqrt(2) sd/phi_m
+    return seeds_for_n_sigma(math.sqrt(2.0) * sd / phi_mono, PAPER_DEPTH)
 
 
 def verdict_summary(verdict: xr.Dataset) -> str:
@@ -194,12 +183,12 @@ def verdict_summary(verdict: xr.Dataset) -> str:
     lines.append(f"paper: Delta = {PAPER_DEPTH:.1e} with per-configuration s.d. "
                  f"{PAPER_SD:.1e} (5 seeds)")
     if np.isfinite(sd) and np.isfinite(phi_mono):
-        n_paper = seeds_for_3_sigma(PAPER_DEPTH, sd, phi_mono)
+        n_paper = _seeds_for_paper_depth(sd, phi_mono)
         lines.append(
             f"measured per-seed s.d. of phi_J (pooled) = {sd:.2e} (mono phi_J = "
             f"{phi_mono:.5f}): {n_paper} seeds per point make the paper's depth a 3-sigma "
             f"difference (the paper's s.d. would need "
-            f"{seeds_for_3_sigma(PAPER_DEPTH, PAPER_SD, phi_mono)})"
+            f"{_seeds_for_paper_depth(PAPER_SD, phi_mono)})"
         )
     else:
         lines.append("measured per-seed s.d.: undefined (fewer than 2 seeds at every point)")

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from loosejam.dem.effects import apply_pair_forces, apply_particle_forces, has_pair_forces
-from loosejam.dem.laws import make_law, pair_energy_force
+from loosejam.dem.laws import DEFAULT_LAW, make_law, pair_energy_force
 from loosejam.dem.neighbours import build_list, top_two
 from loosejam.dem.state import as_box, as_diameters, as_positions, check_box_fits
 
@@ -332,7 +332,7 @@ def evaluate_sorted(cache, law) -> Evaluation:
     )
 
 
-def evaluate(positions, diameters, box, law: str = "hertz", *, eps: float = 1.0) -> Evaluation:
+def evaluate(positions, diameters, box, law: str = DEFAULT_LAW, *, eps: float = 1.0) -> Evaluation:
     """Energy, forces, pressure and stress of a configuration, without moving anything.
 
     Units: d_l, eps. Contact law "hertz" (V = (2/5) eps h^(5/2)) or "harmonic"

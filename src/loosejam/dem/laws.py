@@ -27,7 +27,12 @@ import numpy as np
 from numba import types
 from numba.extending import overload
 
-__all__ = ["LAWS", "Harmonic", "Hertz", "make_law", "pair_energy_force", "register_law"]
+__all__ = ["DEFAULT_LAW", "LAWS", "Harmonic", "Hertz", "make_law", "pair_energy_force",
+           "register_law"]
+
+#: The engine's contact law when none is named (the paper's). The config schema's
+#: simulation.law default is checked against it by a test.
+DEFAULT_LAW = "hertz"
 
 
 class Hertz(NamedTuple):
@@ -65,7 +70,7 @@ def register_law(name: str, cls: type, impl: Callable) -> None:
     _IMPLS[cls] = impl
 
 
-register_law("hertz", Hertz, _hertz)
+register_law(DEFAULT_LAW, Hertz, _hertz)
 register_law("harmonic", Harmonic, _harmonic)
 
 

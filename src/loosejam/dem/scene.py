@@ -26,7 +26,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from loosejam.dem.effects import EFFECTS, make_effect, spec_of
-from loosejam.dem.laws import LAWS, make_law
+from loosejam.dem.laws import DEFAULT_LAW, LAWS, make_law
 
 __all__ = ["FireParams", "Scene"]
 
@@ -125,7 +125,7 @@ class Scene:
     with :meth:`from_config`. Raises ValueError naming the offending key.
     """
 
-    law: str = "hertz"
+    law: str = DEFAULT_LAW
     eps: float = 1.0
     skin: float = 0.3
     effects: tuple = ()
@@ -156,9 +156,9 @@ class Scene:
             raise ValueError(f"fire: unknown keys {sorted(bad)}, allowed {sorted(fire_names)}")
         effects = tuple(_effect_entry(e) for e in (config.get("effects") or ()))
         return cls(
-            law=str(config.get("law", "hertz")),
-            eps=float(config.get("eps", 1.0)),
-            skin=float(config.get("skin", 0.3)),
+            law=str(config.get("law", cls.law)),
+            eps=float(config.get("eps", cls.eps)),
+            skin=float(config.get("skin", cls.skin)),
             effects=effects,
             fire=FireParams(**fire_cfg),
         )

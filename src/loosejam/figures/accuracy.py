@@ -118,7 +118,7 @@ def _panel_mean(ax, stats: xr.Dataset) -> None:
 
 def _panel_strategies(ax, stats: xr.Dataset, paper_seeds: int = 5) -> None:
     pick = _strategy(stats)
-    depth = float(stats.attrs["paper_depth"])
+    depth = abs(float(stats.attrs["paper_depth"]))
     seeds = np.arange(2, 401)
     paper_x, paper_y = [], []
     for k, n in enumerate(stats.n_particles.values):
@@ -169,7 +169,7 @@ def _panel_delta(ax, stats: xr.Dataset) -> None:
                         fmt=MARKERS[m % len(MARKERS)], color=PALETTE[m % len(PALETTE)], ms=3,
                         capsize=1.5, lw=0.8, label=f"{method}, {_point_label(stats, p)}")
     ax.axhline(0.0, color=OKABE_ITO["black"], lw=0.5)
-    ax.axhline(-float(stats.attrs["paper_depth"]), color=OKABE_ITO["vermillion"], lw=0.8,
+    ax.axhline(-abs(float(stats.attrs["paper_depth"])), color=OKABE_ITO["vermillion"], lw=0.8,
                ls="--", label="paper, -1.7e-3")
     ax.set_xscale("log")
     _log_ticks_at(ax, stats.n_particles.values)

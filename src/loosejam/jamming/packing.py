@@ -1,7 +1,7 @@
 """Composition and random initial state of one binary packing.
 
-Rounding (stated once, used everywhere): the number of small spheres is
-n_small = floor(X_s N + 1/2) (round half up), n_large = N - n_small. So X_s = 1e-4
+Rounding (``loosejam.analysis.composition``, its one place): the number of small
+spheres is n_small = floor(X_s N + 1/2) (round half up), n_large = N - n_small. So X_s = 1e-4
 at N = 5000 gives exactly one small sphere, and X_s = 1e-5 gives none (mono).
 
 A packing is *mono-equivalent* when n_small = 0, n_large = 0 or R_r = 1: all spheres
@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..analysis.composition import is_mono_equivalent, small_count
 from ..dem import State, random_state
 
 
@@ -38,7 +39,7 @@ class Composition:
     @property
     def is_mono(self) -> bool:
         """True when every sphere has the same diameter."""
-        return self.n_small == 0 or self.n_large == 0 or self.size_ratio == 1.0
+        return bool(is_mono_equivalent(self.n_particles, self.size_ratio, self.x_small))
 
     def diameters(self) -> np.ndarray:
         """Diameters (N,): the first n_small are R_r, the rest 1 (all 1 if mono)."""
@@ -62,7 +63,7 @@ def composition(n_particles: int, size_ratio: float, x_small: float) -> Composit
     if not (math.isfinite(x_small) and 0.0 <= x_small <= 1.0):
         raise ValueError(f"x_small={x_small!r}: X_s must lie in [0, 1]")
     n = int(n_particles)
-    n_small = min(n, math.floor(x_small * n + 0.5))
+    n_small = small_count(n, x_small)
     return Composition(n, float(size_ratio), float(x_small), n_small, n - n_small)
 
 
