@@ -27,6 +27,7 @@ class LocalRun:
 
     workdir: Path          # a copy of the repository that later tests may edit and rerun
     phi_j: xr.DataArray    # results_ci/phi_rcp.nc's phi_j(Rr, Xs, seed) right after the run
+    stdout: str = ""       # what the terminal showed on stdout (one summary line per packing)
 
 
 @pytest.fixture(scope="session")
@@ -36,4 +37,4 @@ def ci_local_run(tmp_path_factory) -> LocalRun:
     done = snakemake(workdir, "--cores", "2", *CI)
     assert done.returncode == 0, done.stderr[-3000:]
     with xr.open_dataset(workdir / "results_ci" / "phi_rcp.nc") as ds:
-        return LocalRun(workdir, ds.phi_j.load())
+        return LocalRun(workdir, ds.phi_j.load(), done.stdout)

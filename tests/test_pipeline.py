@@ -69,6 +69,26 @@ def test_no_unexplained_nan_and_mono_points_share_one_simulation(ci_run):
         assert "positions" not in one
 
 
+def test_each_packing_leaves_one_summary_line_on_the_terminal_and_in_its_log(ci_local_run):
+    # snakemake shows a script's stdout on the terminal: one line per finished packing
+    import re
+
+    lines = [x for x in ci_local_run.stdout.splitlines() if x.startswith("[jam] ")]
+    points = [re.match(r"\[jam\] Rr=(\S+) Xs=(\S+) seed=(\d+) N=256: (ok|not converged) "
+                       r"phi_J=\S+ \+- \S+ cpu=\S+s evals=\d+", x) for x in lines]
+    assert all(points), lines
+    assert len(lines) == 6 and len({m.groups()[:3] for m in points}) == 6
+    with xr.open_dataset(ci_local_run.workdir / "results_ci" / "phi_rcp.nc") as ds:
+        for m in points:
+            phi = float(ds.phi_j.sel(Rr=float(m[1]), Xs=float(m[2]), seed=int(m[3])))
+            assert f"phi_J={phi:.7f}" in m[0]
+    log = ci_local_run.workdir / "results_ci/logs/jam/Rr~0.85_Xs~0.1_seed~1.log"
+    assert log.read_text().splitlines()[-1].startswith("[jam] Rr=0.8500 Xs=0.1000 seed=1 ")
+    # the same lines, one per packing, in the file `tail -f` follows
+    progress = (ci_local_run.workdir / "results_ci/logs/progress.log").read_text()
+    assert sorted(progress.splitlines()) == sorted(lines)
+
+
 def _write_config(workdir: Path, name: str, **changes) -> list[str]:
     cfg = _ci_config()
     for section, values in changes.items():
