@@ -103,7 +103,8 @@ def test_sixteen_spheres_jam():
 
 @pytest.mark.parametrize("protocol", ["extrapolate", "bisect"])
 def test_packing_jammed_from_the_start(protocol):
-    result = _jam(1.0, 0.0, 5, 64, protocol=protocol, phi_start=0.72, bisect_tol=1e-3)
+    result = _jam(1.0, 0.0, 5, 64, protocol=protocol, phi_start=0.72, quench_phi=0.72,
+                  bisect_tol=1e-3)
     assert result.outcome.status == "ok" and result.outcome.phi_j < 0.70
 
 
