@@ -79,6 +79,10 @@ def _allowed(rule: Mapping[str, Any]) -> str:
 def _error_message(error) -> tuple[str, str, str]:
     key = ".".join(str(p) for p in error.absolute_path) or "<top level>"
     rule = error.schema
+    if error.validator == "additionalProperties" and isinstance(rule.get("properties"), dict):
+        unknown = sorted(set(error.instance) - set(rule["properties"]))
+        problem = (f"unknown key(s) {unknown} (allowed: {sorted(rule['properties'])})")
+        return f"config key {key!r}: {problem}", key, problem
     description = rule.get("description")
     problem = f"{error.message}{_allowed(rule)}" + (
         f" -- {' '.join(description.split())}" if description else ""
