@@ -107,7 +107,9 @@ def test_progress_goes_to_stderr_as_it_is_at_call_time(monkeypatch):
     assert "[jam Rr=1.0 Xs=0.0 seed=1] start" in buffer.getvalue()
 
 
-def test_truncated_packing_is_removed_and_reported_not_fatal(tmp_path, capsys):
+def test_truncated_packing_is_removed_and_named_before_anything_is_written(tmp_path, capsys):
+    from loosejam.workflow import UnreadablePackings
+
     config = validate_config({"grid": {"size_ratio": [1.0], "x_small": [0.0], "seeds": [1, 2]},
                               "simulation": {"n_particles": 32}})
     files = [tmp_path / f"seed{s}.nc" for s in (1, 2)]
@@ -115,14 +117,19 @@ def test_truncated_packing_is_removed_and_reported_not_fatal(tmp_path, capsys):
         run_jam_job(1.0, 0.0, seed, config["simulation"], False, file, summary=())
     data = files[1].read_bytes()
     files[1].write_bytes(data[: len(data) // 2])  # a full disk or an interrupted copy
-    aggregate(config, files, tmp_path / "phi_rcp.nc")
-    err = capsys.readouterr().err
-    assert f"aggregate: {files[1]} is unreadable" in err and "rerun snakemake" in err
+    with pytest.raises(UnreadablePackings) as info:
+        aggregate(config, files, tmp_path / "phi_rcp.nc")
+    message = str(info.value)
+    assert len(message.splitlines()) == 1 and str(files[1]) in message
+    assert str(files[0]) not in message and "rerun snakemake" in message
+    assert f"aggregate: {files[1]} is unreadable" in capsys.readouterr().err
     assert not files[1].exists() and files[0].exists()  # the rerun recomputes only it
+    assert not (tmp_path / "phi_rcp.nc").exists()
+    # once recomputed, the aggregate is whole again
+    run_jam_job(1.0, 0.0, 2, config["simulation"], False, files[1], summary=())
+    aggregate(config, files, tmp_path / "phi_rcp.nc")
     with xr.open_dataset(tmp_path / "phi_rcp.nc") as ds:
-        status = ds.status.sel(Rr=1.0, Xs=0.0).values.tolist()
-        assert status == [0, 3]  # ok, missing
-        assert ds.n_ok.values.item() == 1 and bool(ds.phi_j.sel(seed=1).notnull().all())
+        assert ds.status.sel(Rr=1.0, Xs=0.0).values.tolist() == [0, 0]
 
 
 @pytest.mark.parametrize("junk", [b"", b"not a netCDF file at all"])

@@ -19,7 +19,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from .workflow_copy import ROOT, job_counts, snakemake, workflow_copy
+from .workflow_copy import CI, ROOT, job_counts, snakemake, workflow_copy
 
 
 @pytest.fixture(scope="module")
@@ -146,6 +146,27 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
     assert len(after) == 3 * 4
     for name, stamp in finished.items():
         assert after[name] == stamp, f"{name} was redone"
+
+
+def test_truncated_packing_is_reported_removed_and_only_it_recomputed(ci_run):
+    packings = ci_run / "results_ci" / "packings"
+    victim = packings / "Rr~0.85_Xs~0.5_seed~2.nc"
+    data = victim.read_bytes()
+    victim.write_bytes(data[: len(data) // 2])  # a full disk or an interrupted copy
+    before = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc") if p != victim}
+    done = snakemake(ci_run, "--cores", "2", *CI)
+    output = done.stdout + done.stderr
+    assert done.returncode != 0
+    assert (f"aggregate: error: 1 unreadable packing file(s) removed: "
+            f"{victim.relative_to(ci_run)}; rerun snakemake") in output
+    assert "HDF" not in output and not victim.exists()
+    again = snakemake(ci_run, "--cores", "2", *CI)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert job_counts(again.stdout + again.stderr).get("jam") == 1 and victim.exists()
+    assert {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")
+            if p != victim} == before  # nothing else lost or redone
+    with xr.open_dataset(ci_run / "results_ci" / "phi_rcp.nc") as ds:
+        assert bool((ds.status == 0).all())
 
 
 def test_non_converging_packings_end_as_status_and_still_aggregate(tmp_path):

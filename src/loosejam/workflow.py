@@ -114,6 +114,10 @@ def run_jam_job(
     return out
 
 
+class UnreadablePackings(RuntimeError):
+    """Packing files that could not be read were removed; the message names them."""
+
+
 def read_packing(file: str | Path) -> dict[str, Any] | None:
     """The aggregate's record of one packing file: its point and per-seed values.
 
@@ -148,13 +152,16 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
     """Combine per-packing files into results/phi_rcp.nc on the configured grid.
 
     ``config``: the validated config (``validate_config``). Per-seed observables on
-    (Rr, Xs, seed); a point whose file is absent, or unreadable (``read_packing``
-    removes it so that the rerun recomputes it), is NaN with status "missing"; one
+    (Rr, Xs, seed); a point whose file is absent is NaN with status "missing"; one
     that did not converge keeps its status and NaN phi_J. Over
     the seeds with status ok: ``phi_j_mean``, ``phi_j_sem`` (standard error),
     ``phi_j_sd``, ``n_ok``; ``delta`` = (mean - mono mean)/mono mean with ``delta_err``
     from the two standard errors (independent samples; mono points give 0 +- 0).
     Prints the number of points that are not ok.
+
+    Raises UnreadablePackings, before writing anything, when files cannot be read
+    (truncated, not netCDF): each is removed (``read_packing``) and named, so that
+    the rerun recomputes exactly those packings.
     """
     import numpy as np
     import xarray as xr
@@ -169,6 +176,14 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
             unreadable.append(file)
             continue
         loaded[record.pop("point")] = record
+    if unreadable:
+        # Fail rather than write a dataset with holes: Snakemake does not regenerate
+        # a missing intermediate file while its consumer's output is up to date, so a
+        # written phi_rcp.nc would make the rerun skip the removed packings.
+        raise UnreadablePackings(
+            f"{len(unreadable)} unreadable packing file(s) removed: "
+            f"{', '.join(str(f) for f in unreadable)}; rerun snakemake to recompute "
+            "them (every other packing is kept)")
     shape = (len(rr), len(xs), len(seeds))
     data = {name: np.full(shape, np.nan) for name in PER_SEED}
     status = np.full(shape, STATUS_FLAGS["missing"], dtype=np.int8)
@@ -222,9 +237,8 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
                      "law": config["simulation"]["law"]})
     not_ok = int((status != STATUS_FLAGS["ok"]).sum())
     counts = {k: int((status == v).sum()) for k, v in STATUS_FLAGS.items()}
-    print(f"aggregate: {status.size} packings on the grid, {not_ok} not ok {counts}"
-          + (f"; {len(unreadable)} unreadable files removed (rerun to recompute them)"
-             if unreadable else ""), file=sys.stderr)
+    print(f"aggregate: {status.size} packings on the grid, {not_ok} not ok {counts}",
+          file=sys.stderr)
     return write_dataset(ds, path)
 
 
