@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from loosejam.config import ConfigError, load_config, validate_config
+from loosejam.config import ConfigError, load_config, schema_path, validate_config
 
 from .workflow_copy import snakemake, workflow_copy
 
@@ -122,6 +122,8 @@ def test_schema_and_protocol_settings_agree_field_by_field():
         assert default == rule["default"] == getattr(defaults, f.name), f.name
         assert type(default) is origin or (origin is float and type(default) is int), f.name
     assert tuple(schema["protocol"]["enum"]) == PROTOCOLS
+    methods = yaml.safe_load(schema_path().read_text())["properties"]["accuracy"]["properties"]
+    assert tuple(methods["methods"]["items"]["properties"]["protocol"]["enum"]) == PROTOCOLS
     assert tuple(schema["preparation"]["enum"]) == PREPARATIONS
     # the FIRE block lists exactly the engine's FIRE parameters (their defaults are the
     # engine's: a key left out keeps it)
