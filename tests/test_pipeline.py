@@ -19,7 +19,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from .workflow_copy import ROOT, job_counts, snakemake, workflow_copy
+from .workflow_copy import CI, ROOT, job_counts, snakemake, workflow_copy
 
 
 @pytest.fixture(scope="module")
@@ -67,6 +67,26 @@ def test_no_unexplained_nan_and_mono_points_share_one_simulation(ci_run):
         assert "positions" in one  # a Figure 2 point keeps its positions
     with xr.open_dataset(ci_run / "results_ci/packings/Rr~0.85_Xs~0.5_seed~1.nc") as one:
         assert "positions" not in one
+
+
+def test_each_packing_leaves_one_summary_line_on_the_terminal_and_in_its_log(ci_local_run):
+    # snakemake shows a script's stdout on the terminal: one line per finished packing
+    import re
+
+    lines = [x for x in ci_local_run.stdout.splitlines() if x.startswith("[jam] ")]
+    points = [re.match(r"\[jam\] Rr=(\S+) Xs=(\S+) seed=(\d+) N=256: (ok|not converged) "
+                       r"phi_J=\S+ \+- \S+ cpu=\S+s evals=\d+", x) for x in lines]
+    assert all(points), lines
+    assert len(lines) == 6 and len({m.groups()[:3] for m in points}) == 6
+    with xr.open_dataset(ci_local_run.workdir / "results_ci" / "phi_rcp.nc") as ds:
+        for m in points:
+            phi = float(ds.phi_j.sel(Rr=float(m[1]), Xs=float(m[2]), seed=int(m[3])))
+            assert f"phi_J={phi:.7f}" in m[0]
+    log = ci_local_run.workdir / "results_ci/logs/jam/Rr~0.85_Xs~0.1_seed~1.log"
+    assert log.read_text().splitlines()[-1].startswith("[jam] Rr=0.8500 Xs=0.1000 seed=1 ")
+    # the same lines, one per packing, in the file `tail -f` follows
+    progress = (ci_local_run.workdir / "results_ci/logs/progress.log").read_text()
+    assert sorted(progress.splitlines()) == sorted(lines)
 
 
 def _write_config(workdir: Path, name: str, **changes) -> list[str]:
@@ -127,6 +147,27 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
     assert len(after) == 3 * 4
     for name, stamp in finished.items():
         assert after[name] == stamp, f"{name} was redone"
+
+
+def test_truncated_packing_is_reported_removed_and_only_it_recomputed(ci_run):
+    packings = ci_run / "results_ci" / "packings"
+    victim = packings / "Rr~0.85_Xs~0.5_seed~2.nc"
+    data = victim.read_bytes()
+    victim.write_bytes(data[: len(data) // 2])  # a full disk or an interrupted copy
+    before = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc") if p != victim}
+    done = snakemake(ci_run, "--cores", "2", *CI)
+    output = done.stdout + done.stderr
+    assert done.returncode != 0
+    assert (f"aggregate: error: 1 unreadable packing file(s) removed: "
+            f"{victim.relative_to(ci_run)}; rerun snakemake") in output
+    assert "HDF" not in output and not victim.exists()
+    again = snakemake(ci_run, "--cores", "2", *CI)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert job_counts(again.stdout + again.stderr).get("jam") == 1 and victim.exists()
+    assert {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")
+            if p != victim} == before  # nothing else lost or redone
+    with xr.open_dataset(ci_run / "results_ci" / "phi_rcp.nc") as ds:
+        assert bool((ds.status == 0).all())
 
 
 def test_non_converging_packings_end_as_status_and_still_aggregate(tmp_path):

@@ -15,6 +15,7 @@ computed here, by the workflow's ``pair_correlation`` and ``valley`` steps; the
 figures only draw the datasets they write.
 """
 
+from .accuracy import seeds_for_n_sigma
 from .contacts import (
     backbone_contacts,
     coordination,
@@ -61,7 +62,6 @@ from .valley import (
     deepest_point,
     mono_equivalent,
     pooled_sd,
-    seeds_for_3_sigma,
     valley_dataset,
     valley_verdict,
     verdict_summary,
@@ -101,7 +101,7 @@ __all__ = [
     "rattlers_per_species",
     "remove_rattlers",
     "seed_averaged_pair_correlation",
-    "seeds_for_3_sigma",
+    "seeds_for_n_sigma",
     "shell_edges",
     "shell_peaks",
     "shell_volumes",

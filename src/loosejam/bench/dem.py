@@ -26,6 +26,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from loosejam.bench import plain_text
 from loosejam.bench.handwritten import fire_hertz_handwritten
 from loosejam.dem.dynamics import run_dynamics
 from loosejam.dem.fire import minimise, prepare_cache
@@ -119,8 +120,8 @@ def time_dynamics(start: State, scene: Scene, steps: int, repeats: int) -> float
 def main(argv: Sequence[str] | None = None) -> None:
     """Run the benchmark (see the module docstring); options --n --phi --steps --skin."""
     p = argparse.ArgumentParser(
-        prog="python -m loosejam.bench.dem",
-        description=__doc__,
+        prog="loosejam bench dem",
+        description=plain_text(__doc__),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--n", type=int, default=5000)

@@ -5,7 +5,8 @@
 Uses ``analysis``, ``dem`` and ``theory.distributions``.
 """
 
-from .job import STATUS_FLAGS, JamResult, jam_dataset, jam_packing
+from ..io import STATUS_FLAGS
+from .job import JamResult, jam_dataset, jam_packing, summary_line
 from .packing import Composition, check_sizes, composition, diameters_for, initial_state
 from .protocols import PREPARATIONS, PROTOCOLS, ProtocolSettings, run_protocol
 
@@ -23,4 +24,5 @@ __all__ = [
     "jam_dataset",
     "jam_packing",
     "run_protocol",
+    "summary_line",
 ]
