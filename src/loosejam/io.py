@@ -4,6 +4,12 @@ Every netCDF file the pipeline writes goes through ``write_dataset`` so that the
 attributes (CF-style ``long_name``/``units``, provenance) are uniform. netCDF
 attributes cannot hold dicts, bools or None: configs are stored as JSON strings
 and booleans as ints.
+
+The files are CF-1.8 clean (``compliance-checker --test=cf:1.8`` reports no errors;
+tests/test_cf.py): ``write_dataset`` drops ``_FillValue`` from coordinate variables,
+stores integers as int8/int16/int32 (CF-1.8 has no int64 or unsigned types), string
+coordinates as char labels (CF 6.1), and adds a ``history`` line. Units follow the
+``UNITS_CONVENTION`` stated below.
 """
 
 from __future__ import annotations
@@ -13,10 +19,12 @@ import json
 import os
 import subprocess
 import tempfile
+import time
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from . import __version__
@@ -26,7 +34,21 @@ PAPER_REFERENCE = (
     "The loose jamming state'"
 )
 
-#: long_name and units of every variable and coordinate the pipeline writes.
+#: How the DEM's reduced units are written (the global attribute ``units_convention``).
+UNITS_CONVENTION = (
+    "Units are UDUNITS-2 strings (CF-1.8). DEM quantities are reduced: lengths are in "
+    "units of the large-sphere diameter d_l, energies in units of the contact stiffness "
+    "eps, pressures in eps d_l^-3 (mass m = 1). A reduced quantity is a pure number (for "
+    "example P d_l^3/eps), so its units attribute is '1' and its reduced_units attribute "
+    "names the scale it is measured in ('d_l', 'eps', 'eps d_l-3'). Ratios and counts are "
+    "'1', CPU times 's' or 'h'."
+)
+
+#: CF-1.8 section 2.2 allows these integer types only (no int64, no unsigned types).
+CF_INTEGER_TYPES = (np.int8, np.int16, np.int32)
+
+#: long_name and units of every variable and coordinate the pipeline writes; quantities
+#: in the DEM's reduced units carry ``reduced_units`` (see ``UNITS_CONVENTION``).
 VARIABLES: dict[str, dict[str, str]] = {
     "Rr": {"long_name": "size ratio R_r = d_s/d_l", "units": "1"},
     "Xs": {"long_name": "mole fraction of small spheres X_s", "units": "1"},
@@ -62,8 +84,10 @@ VARIABLES: dict[str, dict[str, str]] = {
     "phi_j_err": {"long_name": "protocol uncertainty of phi_J (bisection half-width or "
                   "fit standard error)", "units": "1"},
     "phi_final": {"long_name": "packing fraction of the final state", "units": "1"},
-    "pressure": {"long_name": "virial pressure of the final state", "units": "eps d_l-3"},
-    "energy": {"long_name": "elastic energy of the final state", "units": "eps"},
+    "pressure": {"long_name": "virial pressure of the final state (reduced: P d_l^3/eps)",
+                 "units": "1", "reduced_units": "eps d_l-3"},
+    "energy": {"long_name": "elastic energy of the final state (reduced: E/eps)", "units": "1",
+               "reduced_units": "eps"},
     "z_all": {"long_name": "mean contact number over all particles", "units": "1"},
     "z_backbone": {"long_name": "mean contact number of the backbone (rattlers removed)",
                    "units": "1"},
@@ -83,9 +107,12 @@ VARIABLES: dict[str, dict[str, str]] = {
     "n_small": {"long_name": "number of small spheres, floor(X_s N + 1/2)", "units": "1"},
     "status": {"long_name": "status of the packing", "units": "1"},
     "status_reason": {"long_name": "why a packing is not ok (empty if ok)", "units": "1"},
-    "positions": {"long_name": "particle centres of the final state", "units": "d_l"},
-    "diameters": {"long_name": "particle diameters of the final state", "units": "d_l"},
-    "box": {"long_name": "periodic box side lengths", "units": "d_l"},
+    "positions": {"long_name": "particle centres of the final state (reduced: x/d_l)",
+                  "units": "1", "reduced_units": "d_l"},
+    "diameters": {"long_name": "particle diameters of the final state (reduced: d/d_l)",
+                  "units": "1", "reduced_units": "d_l"},
+    "box": {"long_name": "periodic box side lengths (reduced: L/d_l)", "units": "1",
+            "reduced_units": "d_l"},
     "particle": {"long_name": "particle index", "units": "1"},
     "spatial": {"long_name": "Cartesian axis", "units": "1"},
     # aggregate over seeds (results/phi_rcp.nc; loosejam.workflow.aggregate)
@@ -223,18 +250,86 @@ def provenance_attrs(title: str, config: Mapping[str, Any] | None = None) -> dic
     return attrs
 
 
+def cf_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
+    """The netCDF encoding that makes ``ds`` a CF-1.8 file (CF 1.8 sections 1.2, 2.2, 6.1).
+
+    * coordinate variables (1-D, named as their dimension) get no ``_FillValue``:
+      CF forbids missing values in them;
+    * string coordinate variables are written as char label arrays (dimension
+      ``string<n>``); xarray reads them back as strings;
+    * integers other than int8/int16/int32 (int64, unsigned) are written as int32.
+
+    Reading the file back with xarray gives the same values (integers as int32).
+
+    Raises:
+        ValueError: a coordinate variable with NaN (CF 1.2: no missing values).
+        OverflowError: integer values outside the int32 range.
+    """
+    encoding: dict[str, dict[str, Any]] = {}
+    limits = np.iinfo(np.int32)
+    for name, var in ds.variables.items():
+        enc: dict[str, Any] = {}
+        kind = var.dtype.kind
+        if var.dims == (name,):
+            if kind == "f":
+                if bool(np.isnan(var.values).any()):
+                    raise ValueError(f"coordinate {name!r} has NaN: CF-1.8 forbids missing "
+                                     "values in coordinate variables")
+                enc["_FillValue"] = None
+            elif kind in "OUS":
+                enc["dtype"] = "S1"
+        if kind in "iu" and var.dtype.type not in CF_INTEGER_TYPES:
+            values = var.values
+            if values.size and (values.min() < limits.min or values.max() > limits.max):
+                raise OverflowError(f"variable {name!r} does not fit in int32 (CF-1.8 has no "
+                                    f"int64): range {values.min()}..{values.max()}")
+            enc["dtype"] = "int32"
+        if enc:
+            encoding[str(name)] = enc
+    return encoding
+
+
+def history_line(path: str | os.PathLike[str]) -> str:
+    """One CF ``history`` line: UTC time, program, file.
+
+    The time is ``SOURCE_DATE_EPOCH`` when that is set (reproducible builds), else now.
+    """
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    seconds = int(epoch) if epoch else time.time()
+    stamp = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(seconds))
+    return f"{stamp} loosejam {__version__} (loosejam.io.write_dataset): wrote {Path(path).name}"
+
+
+def cf_attrs(ds: xr.Dataset, path: str | os.PathLike[str]) -> dict[str, str]:
+    """Global CF attributes of ``ds`` written to ``path``: Conventions, history, units.
+
+    ``history`` gets a line appended (CF 2.6.2); ``units_convention`` is stated when a
+    variable is in the DEM's reduced units.
+    """
+    previous = str(ds.attrs.get("history", "")).strip()
+    attrs = {"Conventions": "CF-1.8",
+             "history": "\n".join(line for line in (previous, history_line(path)) if line)}
+    if any("reduced_units" in var.attrs for var in ds.variables.values()):
+        attrs["units_convention"] = UNITS_CONVENTION
+    return attrs
+
+
 def write_dataset(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
     """Write ``ds`` to netCDF4 atomically (temp file + rename: nothing half-written).
 
-    Units: as in ``VARIABLES``. Raises KeyError for variables missing from the schema.
+    Units: as in ``VARIABLES``; the file is CF-1.8 (``cf_encoding``, ``cf_attrs``).
+    Raises KeyError for variables missing from the schema, ValueError/OverflowError as
+    ``cf_encoding`` says.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     ds = apply_schema(ds)
+    ds.attrs.update(cf_attrs(ds, path))
+    encoding = cf_encoding(ds)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
