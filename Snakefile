@@ -9,6 +9,8 @@
 #   5. rule all
 #   6. `accuracy` (not in all): what accuracy costs, results/accuracy_cost.nc + figure
 # Physics lives in the installed package (src/loosejam); scripts/ only call it.
+# Rules declare no conda: environment: they run in the one snakemake runs in
+# (requirements.lock, or conda env create -f envs/loosejam.yaml).
 
 import os
 import sys
@@ -89,8 +91,6 @@ rule jam:
     resources:
         mem_mb=1000,
         runtime=30,
-    conda:
-        "envs/loosejam.yaml"
     script:
         "scripts/jam.py"
 
@@ -104,8 +104,6 @@ rule aggregate:
         config=lambda wildcards: dict(config),
     log:
         f"{OUT}/logs/aggregate.log",
-    conda:
-        "envs/loosejam.yaml"
     script:
         "scripts/aggregate.py"
 
@@ -120,8 +118,6 @@ rule theory:
         },
     log:
         f"{OUT}/logs/theory.log",
-    conda:
-        "envs/loosejam.yaml"
     threads: 1
     script:
         "scripts/theory.py"
@@ -167,8 +163,6 @@ rule figures:
         out_dir=lambda wildcards, output: os.path.dirname(output.valley),
     log:
         f"{OUT}/logs/figures.log",
-    conda:
-        "envs/loosejam.yaml"
     threads: 1
     script:
         "scripts/figures.py"
@@ -212,8 +206,6 @@ rule accuracy_jam:
     resources:
         mem_mb=1000,
         runtime=60,
-    conda:
-        "envs/loosejam.yaml"
     script:
         "scripts/accuracy_jam.py"
 
@@ -230,8 +222,6 @@ rule accuracy_aggregate:
                                   "accuracy": dict(config.get("accuracy", {}))},
     log:
         f"{OUT}/logs/accuracy_aggregate.log",
-    conda:
-        "envs/loosejam.yaml"
     threads: 1
     script:
         "scripts/accuracy_aggregate.py"
@@ -249,8 +239,6 @@ rule accuracy_figure:
         stem=lambda wildcards, output: os.path.splitext(output.pdf)[0],
     log:
         f"{OUT}/logs/accuracy_figure.log",
-    conda:
-        "envs/loosejam.yaml"
     threads: 1
     script:
         "scripts/accuracy_figure.py"
