@@ -52,7 +52,8 @@ def test_lock_pins_every_dependency_within_pyprojects_range():
     pins = _lock()
     assert "loosejam" not in pins  # installed from the work tree, not pinned
     # numba's compiler and the checker's units library are transitive: pinned too.
-    assert {"llvmlite", "cf-units", "cftime", "snakemake-interface-common"} <= set(pins)
+    assert {"llvmlite", "cf-units", "cftime", "setuptools", "snakemake-interface-common"} <= \
+        set(pins)
     for req in _all_requirements():
         name = canonicalize_name(req.name)
         assert name in pins, f"{req} is not pinned in requirements.lock"
