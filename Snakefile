@@ -9,8 +9,9 @@
 #   5. rule all
 #   6. `accuracy` (not in all): what accuracy costs, results/accuracy_cost.nc + figure
 # Physics lives in the installed package (src/loosejam); scripts/ only call it.
-# Rules declare no conda: environment: they run in the one snakemake runs in
-# (requirements.lock, or conda env create -f envs/loosejam.yaml).
+# conda: "loosejam" names the environment that `conda env create -f envs/loosejam.yaml`
+# makes (snakemake --use-conda runs the jobs in it); without --use-conda, jobs run in the
+# environment snakemake runs in (requirements.lock).
 
 import os
 import sys
@@ -91,6 +92,8 @@ rule jam:
     resources:
         mem_mb=1000,
         runtime=30,
+    conda:
+        "loosejam"
     script:
         "scripts/jam.py"
 
@@ -104,6 +107,8 @@ rule aggregate:
         config=lambda wildcards: dict(config),
     log:
         f"{OUT}/logs/aggregate.log",
+    conda:
+        "loosejam"
     script:
         "scripts/aggregate.py"
 
@@ -118,6 +123,8 @@ rule theory:
         },
     log:
         f"{OUT}/logs/theory.log",
+    conda:
+        "loosejam"
     threads: 1
     script:
         "scripts/theory.py"
@@ -163,6 +170,8 @@ rule figures:
         out_dir=lambda wildcards, output: os.path.dirname(output.valley),
     log:
         f"{OUT}/logs/figures.log",
+    conda:
+        "loosejam"
     threads: 1
     script:
         "scripts/figures.py"
@@ -206,6 +215,8 @@ rule accuracy_jam:
     resources:
         mem_mb=1000,
         runtime=60,
+    conda:
+        "loosejam"
     script:
         "scripts/accuracy_jam.py"
 
@@ -222,6 +233,8 @@ rule accuracy_aggregate:
                                   "accuracy": dict(config.get("accuracy", {}))},
     log:
         f"{OUT}/logs/accuracy_aggregate.log",
+    conda:
+        "loosejam"
     threads: 1
     script:
         "scripts/accuracy_aggregate.py"
@@ -239,6 +252,8 @@ rule accuracy_figure:
         stem=lambda wildcards, output: os.path.splitext(output.pdf)[0],
     log:
         f"{OUT}/logs/accuracy_figure.log",
+    conda:
+        "loosejam"
     threads: 1
     script:
         "scripts/accuracy_figure.py"
