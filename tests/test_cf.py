@@ -19,7 +19,13 @@ import xarray as xr
 from compliance_checker.suite import CheckSuite
 
 from loosejam.config import validate_config
-from loosejam.io import UNITS_CONVENTION, cf_encoding, provenance_attrs, write_dataset
+from loosejam.io import (
+    UNITS_CONVENTION,
+    cf_encoding,
+    history_line,
+    provenance_attrs,
+    write_dataset,
+)
 from loosejam.workflow import accuracy_jobs, aggregate_accuracy, run_accuracy_job
 
 CHECKER = "cf:1.8"
@@ -157,3 +163,9 @@ def test_encoding_keeps_the_data_and_rejects_what_cf_cannot_hold(tmp_path):
         cf_encoding(too_big)
     with pytest.raises(ValueError, match="coordinate 'Rr' has NaN"):
         cf_encoding(ds.assign_coords(Rr=[0.85, np.nan]))
+
+
+def test_history_time_is_source_date_epoch_when_set(monkeypatch):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1767225600")
+    assert history_line("x/phi_rcp.nc").startswith("2026-01-01T00:00:00Z loosejam ")
+    assert history_line("x/phi_rcp.nc").endswith(": wrote phi_rcp.nc")

@@ -293,6 +293,9 @@ def history_line(path: str | os.PathLike[str]) -> str:
     """One CF ``history`` line: UTC time, program, file.
 
     The time is ``SOURCE_DATE_EPOCH`` when that is set (reproducible builds), else now.
+
+    Raises:
+        ValueError: ``SOURCE_DATE_EPOCH`` is not an integer number of seconds.
     """
     epoch = os.environ.get("SOURCE_DATE_EPOCH")
     seconds = int(epoch) if epoch else time.time()
