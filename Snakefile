@@ -9,9 +9,9 @@
 #   5. rule all
 #   6. `accuracy` (not in all): what accuracy costs, results/accuracy_cost.nc + figure
 # Physics lives in the installed package (src/loosejam); scripts/ only call it.
-# conda: "loosejam" names the environment that `conda env create -f envs/loosejam.yaml`
-# makes (snakemake --use-conda runs the jobs in it); without --use-conda, jobs run in the
-# environment snakemake runs in (requirements.lock).
+# Rules declare no conda: environment (a copied env file cannot install this repository,
+# and a named one makes snakemake call conda after every job): they run in the one
+# snakemake runs in (requirements.lock, or conda env create -f envs/loosejam.yaml).
 
 import os
 import sys
@@ -92,8 +92,6 @@ rule jam:
     resources:
         mem_mb=1000,
         runtime=30,
-    conda:
-        "loosejam"
     script:
         "scripts/jam.py"
 
@@ -107,8 +105,6 @@ rule aggregate:
         config=lambda wildcards: dict(config),
     log:
         f"{OUT}/logs/aggregate.log",
-    conda:
-        "loosejam"
     script:
         "scripts/aggregate.py"
 
@@ -123,8 +119,6 @@ rule theory:
         },
     log:
         f"{OUT}/logs/theory.log",
-    conda:
-        "loosejam"
     threads: 1
     script:
         "scripts/theory.py"
@@ -170,8 +164,6 @@ rule figures:
         out_dir=lambda wildcards, output: os.path.dirname(output.valley),
     log:
         f"{OUT}/logs/figures.log",
-    conda:
-        "loosejam"
     threads: 1
     script:
         "scripts/figures.py"
@@ -215,8 +207,6 @@ rule accuracy_jam:
     resources:
         mem_mb=1000,
         runtime=60,
-    conda:
-        "loosejam"
     script:
         "scripts/accuracy_jam.py"
 
@@ -233,8 +223,6 @@ rule accuracy_aggregate:
                                   "accuracy": dict(config.get("accuracy", {}))},
     log:
         f"{OUT}/logs/accuracy_aggregate.log",
-    conda:
-        "loosejam"
     threads: 1
     script:
         "scripts/accuracy_aggregate.py"
@@ -252,8 +240,6 @@ rule accuracy_figure:
         stem=lambda wildcards, output: os.path.splitext(output.pdf)[0],
     log:
         f"{OUT}/logs/accuracy_figure.log",
-    conda:
-        "loosejam"
     threads: 1
     script:
         "scripts/accuracy_figure.py"

@@ -9,10 +9,10 @@
 # file (envs/), hence '..': pip installs the exact pins of requirements.lock over the
 # conda packages and then loosejam itself, editable, from the repository root.
 #
-# The Snakefile's rules name this environment (conda: "loosejam"), not this file:
-# Snakemake would copy a file under .snakemake/conda/, where '..' no longer points at the
-# repository. Create the environment once as above; then either activate it and run
-# snakemake, or run `snakemake --use-conda`, which activates it for each job.
+# The Snakefile's rules declare no `conda:` environment: Snakemake would copy this file
+# under .snakemake/conda/, where '..' no longer points at the repository (and naming the
+# environment instead makes Snakemake run `conda env export` after every job, which fails
+# where conda is absent). Activate this environment and run snakemake in it.
 name: loosejam
 channels:
   - conda-forge

@@ -116,19 +116,11 @@ def test_conda_pip_section_resolves_from_the_env_files_folder():
     assert (folder / "..").resolve() == ROOT and (ROOT / "pyproject.toml").is_file()
 
 
-def test_snakefile_rules_name_the_conda_environment_of_envs_loosejam_yaml():
-    """Each rule's conda: names the env that envs/loosejam.yaml creates, not the file.
+def test_snakefile_rules_declare_no_conda_environment():
+    """No rule has conda: (the copy Snakemake makes of an env file cannot resolve '..').
 
-    Snakemake copies an env *file* under .snakemake/conda/, where the pip section's '..'
-    no longer points at the repository; a named env is made once by the user
-    (conda env create -f envs/loosejam.yaml) and only activated by snakemake --use-conda.
-    --lint (tests/test_pipeline.py) asks every rule for an environment.
+    tests/test_pipeline.py's lint test accepts exactly the one lint this leaves.
     """
-    name = yaml.safe_load((ROOT / "envs" / "loosejam.yaml").read_text())["name"]
     files = [ROOT / "Snakefile", *sorted((ROOT / "rules").glob("*.smk"))]
-    found = 0
     for path in files:
-        for value in re.findall(r"^\s*conda:\s*\n\s*(\S+)", path.read_text(), re.MULTILINE):
-            assert value == f'"{name}"', f"{path.name}: conda: {value}"
-            found += 1
-    assert found >= 7  # jam, aggregate, theory, figures and the accuracy study's three
+        assert not re.search(r"^\s*conda:", path.read_text(), re.MULTILINE), path
