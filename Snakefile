@@ -148,8 +148,6 @@ rule valley:
         f"{OUT}/valley.nc",
     log:
         f"{OUT}/logs/valley.log",
-    conda:
-        "envs/loosejam.yaml"
     threads: 1
     script:
         "scripts/valley.py"
@@ -164,8 +162,6 @@ rule pair_correlation:
         panels=figure2_panels(),
     log:
         f"{OUT}/logs/pair_correlation.log",
-    conda:
-        "envs/loosejam.yaml"
     threads: 1
     script:
         "scripts/pair_correlation.py"

@@ -8,7 +8,7 @@
 
 from loosejam.workflow_polydisperse import polydisperse_jobs
 
-POLY = FILLED["polydisperse"]
+POLY = config["polydisperse"]
 POLY_RUN = "{family}/delta~{delta}_seed~{seed}"
 
 
@@ -30,7 +30,7 @@ rule polydisperse_jam:
         job=lambda wc: {"family": wc.family, "delta": float(wc.delta), "seed": int(wc.seed)},
         n_particles=POLY["n_particles"],
         placement=POLY["placement"],
-        simulation={k: FILLED["simulation"][k] for k in ("protocol", "law", "protocol_settings")},
+        simulation={k: config["simulation"][k] for k in ("protocol", "law", "protocol_settings")},
         source=SOURCE,
     log:
         f"{OUT}/logs/polydisperse/{POLY_RUN}.log",
@@ -40,8 +40,6 @@ rule polydisperse_jam:
     resources:
         mem_mb=1000,
         runtime=60,
-    conda:
-        "../envs/loosejam.yaml"
     script:
         "../scripts/polydisperse_jam.py"
 
@@ -55,8 +53,6 @@ rule polydisperse_theory:
     log:
         f"{OUT}/logs/polydisperse_theory.log",
     threads: 1
-    conda:
-        "../envs/loosejam.yaml"
     script:
         "../scripts/polydisperse_theory.py"
 
@@ -64,7 +60,7 @@ rule polydisperse_theory:
 rule polydisperse_aggregate:
     input:
         packings=[f"{OUT}/polydisperse/{j['family']}/delta~{j['delta']}_seed~{j['seed']}.nc"
-                  for j in polydisperse_jobs(FILLED)],
+                  for j in polydisperse_jobs(config)],
         theory=f"{OUT}/polydisperse_theory.nc",
     output:
         f"{OUT}/polydisperse.nc",
@@ -75,8 +71,6 @@ rule polydisperse_aggregate:
     log:
         f"{OUT}/logs/polydisperse_aggregate.log",
     threads: 1
-    conda:
-        "../envs/loosejam.yaml"
     script:
         "../scripts/polydisperse_aggregate.py"
 
@@ -94,7 +88,5 @@ rule polydisperse_figure:
     log:
         f"{OUT}/logs/polydisperse_figure.log",
     threads: 1
-    conda:
-        "../envs/loosejam.yaml"
     script:
         "../scripts/polydisperse_figure.py"
