@@ -16,6 +16,7 @@ import sys
 import pandas as pd
 from snakemake.utils import Paramspace, min_version, validate
 
+from loosejam import archive
 from loosejam.config import schema_path, validate_config
 from loosejam.io import source_hash
 from loosejam.workflow import (
@@ -46,6 +47,10 @@ OUT = config["output_dir"]
 FIGURES = config["figures_dir"]
 JAM = Paramspace(pd.DataFrame(jam_points(config), columns=["Rr", "Xs", "seed"]),
                  filename_params="*")
+# The packing archive (loosejam.archive): each packing's path ends in its validity key
+# (normalised engine source, library versions, settings, point), so a packing is made
+# exactly when no file of its current key exists, with or without .snakemake metadata.
+PACKINGS = archive.current_packings(FILLED)
 
 
 wildcard_constraints:
@@ -75,16 +80,18 @@ rule all:
 
 rule jam:
     output:
-        f"{OUT}/packings/{JAM.wildcard_pattern}.nc",
+        f"{OUT}/packings/{archive.STEM}.nc",
     params:
         point=JAM.instance,
-        simulation=SIMULATION,
+        simulation=archive.packing_simulation(FILLED["simulation"]),
         save_positions=lambda wc: wants_positions(config, float(wc.Rr), float(wc.Xs)),
-        source=SOURCE,
+        archive=lambda wc: archive.job_attrs(PACKINGS, wc),
+    wildcard_constraints:
+        key=rf"[0-9a-f]{{{archive.KEY_CHARS}}}",
     log:
-        f"{OUT}/logs/jam/{JAM.wildcard_pattern}.log",
+        f"{OUT}/logs/jam/{archive.STEM}.log",
     benchmark:
-        f"{OUT}/benchmarks/jam/{JAM.wildcard_pattern}.tsv"
+        f"{OUT}/benchmarks/jam/{archive.STEM}.tsv"
     threads: 1
     resources:
         mem_mb=1000,
@@ -97,7 +104,7 @@ rule jam:
 
 rule aggregate:
     input:
-        expand(f"{OUT}/packings/{{pattern}}.nc", pattern=JAM.instance_patterns),
+        [str(p.path) for p in PACKINGS.values()],
     output:
         f"{OUT}/phi_rcp.nc",
     params:
@@ -137,9 +144,7 @@ def figure2_panels():
 
 def figure2_packings(wildcards):
     """The jam outputs that keep positions (the packings of Figure 2's panels)."""
-    return [f"{OUT}/packings/{pattern}.nc"
-            for pattern, row in zip(JAM.instance_patterns, JAM.dataframe.itertuples())
-            if wants_positions(config, float(row.Rr), float(row.Xs))]
+    return [str(p.path) for p in PACKINGS.values() if p.save_positions]
 
 
 rule figures:

@@ -14,5 +14,5 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821
     run_jam_job(
         float(point["Rr"]), float(point["Xs"]), int(point["seed"]),
         snakemake.params.simulation, snakemake.params.save_positions,  # noqa: F821
-        snakemake.output[0],  # noqa: F821
+        snakemake.output[0], attrs=snakemake.params.archive,  # noqa: F821
     )

@@ -63,9 +63,12 @@ def test_no_unexplained_nan_and_mono_points_share_one_simulation(ci_run):
         assert bool((ds.z_backbone.where(ok) > 5.9).where(ok, True).all())
     packings = sorted((ci_run / "results_ci" / "packings").glob("*.nc"))
     assert len(packings) == 2 * 3  # mono + (0.85, 0.1) + (0.85, 0.5), two seeds
-    with xr.open_dataset(ci_run / "results_ci/packings/Rr~0.85_Xs~0.1_seed~1.nc") as one:
+    # Names end in the packing's archive key (loosejam.archive): one file per packing.
+    (keeps,) = (ci_run / "results_ci/packings").glob("Rr~0.85_Xs~0.1_seed~1_*.nc")
+    with xr.open_dataset(keeps) as one:
         assert "positions" in one  # a Figure 2 point keeps its positions
-    with xr.open_dataset(ci_run / "results_ci/packings/Rr~0.85_Xs~0.5_seed~1.nc") as one:
+    (lacks,) = (ci_run / "results_ci/packings").glob("Rr~0.85_Xs~0.5_seed~1_*.nc")
+    with xr.open_dataset(lacks) as one:
         assert "positions" not in one
 
 
@@ -101,7 +104,7 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
     )
     deadline = time.monotonic() + 240
     while time.monotonic() < deadline:
-        if len(list(packings.glob("*seed~3.nc"))) >= 1:
+        if len(list(packings.glob("*seed~3_*.nc"))) >= 1:
             break
         time.sleep(0.5)
     # Stop the run as a user's Ctrl-C / a batch system's TERM does; if Snakemake is

@@ -61,6 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
     jam.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="override a protocol setting (repeatable)")
     sub.add_parser("warm", help="compile (or load from cache) the numba kernels")
+    from .archive import add_parser
+
+    add_parser(sub)  # loosejam archive {verify,prune}
     return parser
 
 
@@ -83,6 +86,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "warm":
         warm()
         return 0
+    if args.command == "archive":
+        from . import archive
+
+        return archive.main(args)
     from .jamming import ProtocolSettings, composition, jam_dataset, jam_packing
 
     try:

@@ -90,11 +90,11 @@ def wants_positions(config: Mapping[str, Any], size_ratio: float, x_small: float
 
 def run_jam_job(
     size_ratio: float, x_small: float, seed: int, simulation: Mapping[str, Any],
-    save_positions: bool, path: str | Path,
+    save_positions: bool, path: str | Path, attrs: Mapping[str, str] | None = None,
 ) -> Path:
     """One jam job of the pipeline: the packing's dataset written atomically to ``path``.
 
-    A packing that does not converge is written with its status; only an exception in
+    ``attrs``: extra global attributes (the archive key, ``loosejam.archive``). A packing that does not converge is written with its status; only an exception in
     the code itself (a bug) makes the job fail.
     """
     from .jamming import ProtocolSettings, jam_dataset, jam_packing
@@ -106,6 +106,7 @@ def run_jam_job(
     result = jam_packing(size_ratio, x_small, seed, simulation["n_particles"], settings)
     ds = jam_dataset(result, save_positions=save_positions)
     ds.attrs.update(provenance_attrs("loosejam: one jammed packing"))
+    ds.attrs.update(attrs or {})
     out = write_dataset(ds, path)
     o = result.outcome
     print(f"[jam] {o.status}: phi_j={o.phi_j:.7f} cpu={result.cpu_seconds:.1f}s "

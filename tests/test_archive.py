@@ -1,0 +1,351 @@
+"""The packing archive (loosejam.archive): a packing is reused exactly when it is what
+the current code and settings compute.
+
+Unit tests change a copy of the package and compare the source part of the key.
+The workflow tests build a tiny archive once (N = 64, two packings: the mono one and
+(0.85, 0.1), which keeps its positions), commit it in a temporary git repository and
+dry-run Snakemake in fresh ``git clone``s of it (no .snakemake metadata, modification
+times from the checkout), with the clone's own sources first on the path.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import netCDF4
+import pytest
+import yaml
+
+from loosejam import archive
+
+from .workflow_copy import ROOT, job_counts, workflow_copy
+
+TINY = "tests/tiny.yaml"
+PACKAGE = ROOT / "src" / "loosejam"
+
+
+def _package_copy(target: Path) -> Path:
+    shutil.copytree(PACKAGE, target, ignore=shutil.ignore_patterns("__pycache__"))
+    return target
+
+
+def _edit(path: Path, old: str, new: str) -> None:
+    text = path.read_text()
+    assert old in text, f"{old!r} not in {path}"
+    path.write_text(text.replace(old, new, 1))
+
+
+# --------------------------------------------------------------------------------------
+# the key (pure functions)
+# --------------------------------------------------------------------------------------
+
+def test_source_part_ignores_comments_docstrings_and_code_outside_the_engine(tmp_path):
+    before = archive.source_digests(_package_copy(tmp_path / "a"))
+    pkg = _package_copy(tmp_path / "b")
+    _edit(pkg / "dem" / "forces.py", "R_FLOOR = 1e-150",
+          "# a comment\n\n\nR_FLOOR = 1e-150  # another one")
+    _edit(pkg / "dem" / "forces.py", '"""', '"""A rewritten module docstring.\n\n')
+    _edit(pkg / "jamming" / "protocols.py", '"""Settings from a mapping;',
+          '"""Settings, reworded, from a mapping;')
+    _edit(pkg / "figures" / "style.py", "DPI = 300", "DPI = 301")
+    _edit(pkg / "theory" / "zaccone.py", "PHI_XATOL = 1e-15", "PHI_XATOL = 1e-14")
+    _edit(pkg / "analysis" / "valley.py", "import numpy as np", "import numpy as np\nX = 1")
+    _edit(pkg / "dem" / "bench.py", "SEED = 20250722", "SEED = 1")
+    _edit(pkg / "workflow.py", "def aggregate(", "def unused():\n    return 1\n\n\ndef aggregate(")
+    _edit(pkg / "io.py", '"omega": {"long_name": "exponent Omega',
+          '"omega": {"long_name": "the exponent Omega')
+    _edit(pkg / "io.py", 'f"numpy {numpy.__version__};', 'f"numpy: {numpy.__version__};')
+    assert archive.source_digests(pkg) == before
+
+
+@pytest.mark.parametrize("file, old, new, entry", [
+    ("dem/forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140", "dem/forces.py"),
+    ("dem/laws.py", "import numpy as np", "import numpy as np\nX = 2", "dem/laws.py"),
+    ("jamming/protocols.py", "pressure_floor: float = 5e-7", "pressure_floor: float = 4e-7",
+     "jamming/protocols.py"),
+    ("analysis/order.py", "import numpy as np", "import numpy as np\nX = 3", "analysis/order.py"),
+    ("io.py", "ds.to_netcdf(tmp, engine=\"netcdf4\")",
+     "ds.to_netcdf(tmp, engine=\"netcdf4\", format=\"NETCDF4_CLASSIC\")", "io.py:write_dataset"),
+    ("io.py", '"phi_j": {"long_name": "jamming packing fraction',
+     '"phi_j": {"long_name": "the jamming packing fraction', "io.py:VARIABLES"),
+    ("io.py", '"positions": {"long_name": "particle centres',
+     '"positions": {"long_name": "the particle centres', "io.py:VARIABLES"),
+    ("workflow.py", "result = jam_packing(size_ratio, x_small, seed,",
+     "result = jam_packing(size_ratio, x_small, seed + 1,", "workflow.py:run_jam_job"),
+])
+def test_source_part_changes_with_the_engine_and_only_there(tmp_path, file, old, new, entry):
+    before = archive.source_digests(_package_copy(tmp_path / "a"))
+    pkg = _package_copy(tmp_path / "b")
+    _edit(pkg / file, old, new)
+    after = archive.source_digests(pkg)
+    assert {name for name in before if before[name] != after[name]} == {entry}
+
+
+def test_closure_holds_the_engine_not_benchmarks_figures_or_theory():
+    names = set(archive.source_digests())
+    for needed in ("dem/forces.py", "dem/fire.py", "dem/neighbours.py", "dem/laws.py",
+                   "dem/effects/__init__.py", "jamming/protocols.py", "jamming/packing.py",
+                   "jamming/job.py", "analysis/observables.py", "analysis/order.py",
+                   "io.py:write_dataset", "io.py:VARIABLES", "workflow.py:run_jam_job"):
+        assert needed in names
+    for name in names:
+        assert not name.startswith(("figures/", "theory/", "bench/")), name
+        assert Path(name.split(":")[0]).name not in {
+            "bench.py", "handwritten.py", "valley.py", "pair_correlation.py", "lattices.py",
+            "accuracy.py", "config.py"}, name
+
+
+def _key(simulation=None, point=(0.85, 0.1, 1), positions=False):
+    base = {"n_particles": 64, "protocol": "extrapolate", "law": "hertz",
+            "protocol_settings": {"force_tol": 1.0e-7}}
+    resolved = archive.packing_simulation({**base, **(simulation or {})})
+    return archive.packing_key(archive.key_inputs(resolved, *point, positions))
+
+
+def test_key_is_the_resolved_settings_point_seed_and_positions():
+    same = [_key(), _key({"protocol_settings": {}}),  # the default written or not
+            _key({"protocol_settings": {"force_tol": 1.0e-7, "pressure_floor": 5.0e-7}})]
+    assert len(set(same)) == 1
+    assert _key({"protocol_settings": {"max_dphi": 1}}) == \
+        _key({"protocol_settings": {"max_dphi": 1.0}})  # int for a float field
+    different = [_key(), _key({"protocol_settings": {"force_tol": 2.0e-7}}),
+                 _key({"n_particles": 96}), _key({"law": "harmonic"}),
+                 _key({"protocol": "bisect"}), _key(point=(0.85, 0.1, 2)),
+                 _key(point=(0.9, 0.1, 1)), _key(point=(0.85, 0.2, 1)), _key(positions=True)]
+    assert len(set(different)) == len(different)
+    assert len(_key()) == 64 and set(_key()) <= set("0123456789abcdef")
+    inputs = archive.key_inputs(archive.packing_simulation(
+        {"n_particles": 64, "protocol": "extrapolate", "law": "hertz", "protocol_settings": {}}),
+        1.0, 0.0, 3, False)
+    assert set(inputs["libraries"]) == {"numpy", "scipy", "numba", "llvmlite"}
+    assert archive.packing_path("out", 1.0, 0.0, 3, _key()).as_posix() == \
+        f"out/packings/Rr~1.0_Xs~0.0_seed~3_{_key()[:12]}.nc"
+
+
+# --------------------------------------------------------------------------------------
+# the workflow: a tiny committed archive, fresh clones
+# --------------------------------------------------------------------------------------
+
+def _tiny_config() -> dict:
+    cfg = yaml.safe_load((ROOT / "tests" / "config_ci.yaml").read_text())
+    cfg.update({"output_dir": "results_tiny", "figures_dir": "results_tiny/figures"})
+    cfg["grid"] = {"size_ratio": [0.85, 1.0], "x_small": [0.0, 0.1], "seeds": [1]}
+    cfg["simulation"]["n_particles"] = 64
+    return cfg
+
+
+def _run(workdir: Path, *args: str, own_src: bool = False, timeout: float = 300):
+    env = dict(os.environ)
+    if own_src:  # the clone's sources, as after `pip install -e .` in the clone
+        env["PYTHONPATH"] = str(workdir / "src")
+    return subprocess.run(["timeout", "-k", "30", str(timeout), sys.executable, *args],
+                          cwd=workdir, env=env, capture_output=True, text=True,
+                          timeout=timeout + 60)
+
+
+def _dry(workdir: Path, *configfiles: str, targets: tuple[str, ...] = ()) -> tuple[dict, str]:
+    args = [f for c in (TINY, *configfiles) for f in ("--configfile", c)]
+    done = _run(workdir, "-m", "snakemake", *targets, "-n", "--cores", "2", *args, own_src=True)
+    out = done.stdout + done.stderr
+    assert done.returncode == 0, out[-3000:]
+    return job_counts(out), out
+
+
+def _git(workdir: Path, *args: str) -> None:
+    subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=workdir,
+                   check=True, capture_output=True)
+
+
+@pytest.fixture(scope="module")
+def origin(tmp_path_factory) -> Path:
+    """A repository with the tiny archive committed (its run left .snakemake here)."""
+    work = workflow_copy(tmp_path_factory.mktemp("origin"))
+    _package_copy(work / "src" / "loosejam")
+    for name in ("README.md", ".gitignore"):
+        shutil.copy(ROOT / name, work / name)
+    (work / TINY).write_text(yaml.safe_dump(_tiny_config()))
+    done = _run(work, "-m", "snakemake", "results_tiny/phi_rcp.nc", "--cores", "2",
+                "--configfile", TINY)
+    assert done.returncode == 0, done.stderr[-3000:]
+    _git(work, "init", "-q")
+    _git(work, "add", "Snakefile", "config.yaml", "scripts", "envs", "profiles", "report",
+         "tests", "src", "README.md", ".gitignore", "results_tiny/packings")
+    _git(work, "commit", "-q", "-m", "tiny archive")
+    return work
+
+
+def _clone(origin: Path, target: Path) -> Path:
+    subprocess.run(["git", "clone", "-q", str(origin), str(target)], check=True)
+    return target
+
+
+def _packings(workdir: Path) -> list[Path]:
+    return sorted((workdir / "results_tiny" / "packings").glob("*.nc"))
+
+
+def test_fresh_clone_schedules_no_jam_job(origin, tmp_path):
+    clone = _clone(origin, tmp_path / "clone")
+    assert not (clone / ".snakemake").exists()
+    names = [p.name for p in _packings(clone)]
+    keys = archive.current_packings({**_tiny_config()})
+    assert sorted(names) == sorted(p.path.name for p in keys.values())
+    planned, out = _dry(clone)
+    assert "jam" not in planned, out[-3000:]
+    assert planned.get("aggregate") == 1
+
+
+def _override(clone: Path, **sections) -> str:
+    (clone / "tests" / "change.yaml").write_text(yaml.safe_dump(sections))
+    return "tests/change.yaml"
+
+
+@pytest.mark.parametrize("change, expected", [
+    ("engine", {"Rr~0.85_Xs~0.1_seed~1_", "Rr~1.0_Xs~0.0_seed~1_"}),
+    ("protocol_setting", {"Rr~0.85_Xs~0.1_seed~1_", "Rr~1.0_Xs~0.0_seed~1_"}),
+    ("n_particles", {"Rr~0.85_Xs~0.1_seed~1_", "Rr~1.0_Xs~0.0_seed~1_"}),
+    ("law", {"Rr~0.85_Xs~0.1_seed~1_", "Rr~1.0_Xs~0.0_seed~1_"}),
+    ("positions", {"Rr~1.0_Xs~0.0_seed~1_"}),  # the mono packing no longer keeps them
+    ("grid_point", {"Rr~0.85_Xs~0.5_seed~1_"}),
+    ("seed", {"Rr~0.85_Xs~0.1_seed~2_", "Rr~1.0_Xs~0.0_seed~2_"}),
+])
+def test_a_change_reruns_exactly_the_packings_it_alters(origin, tmp_path, change, expected):
+    clone = _clone(origin, tmp_path / "clone")
+    configs = []
+    if change == "engine":
+        _edit(clone / "src/loosejam/dem/forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140")
+    elif change == "protocol_setting":
+        configs.append(_override(clone, simulation={"protocol_settings": {"force_tol": 2.0e-7}}))
+    elif change == "n_particles":
+        configs.append(_override(clone, simulation={"n_particles": 96}))
+    elif change == "law":
+        configs.append(_override(clone, simulation={"law": "harmonic"}))
+    elif change == "positions":
+        configs.append(_override(clone, simulation={
+            "save_positions": [{"size_ratio": 0.85, "x_small": 0.1}]}))
+    elif change == "grid_point":
+        configs.append(_override(clone, grid={"x_small": [0.0, 0.1, 0.5]}))
+    else:
+        configs.append(_override(clone, grid={"seeds": [1, 2]}))
+    planned, out = _dry(clone, *configs)
+    assert planned.get("jam") == len(expected), out[-3000:]
+    scheduled = {line.split("/")[-1].rsplit("_", 1)[0] + "_" for line in out.splitlines()
+                 if line.strip().startswith("output:") and "/packings/" in line}
+    assert scheduled == expected
+
+
+def test_changes_that_cannot_alter_a_packing_rerun_none(origin, tmp_path):
+    clone = _clone(origin, tmp_path / "clone")
+    src = clone / "src" / "loosejam"
+    _edit(src / "dem/forces.py", "R_FLOOR = 1e-150", "# why this floor\nR_FLOOR = 1e-150  # !")
+    _edit(src / "dem/fire.py", '"""', '"""Reworded docstring. ')
+    _edit(src / "figures/style.py", "DPI = 300", "DPI = 200")
+    _edit(src / "theory/zaccone.py", "PHI_XATOL = 1e-15", "PHI_XATOL = 1e-14")
+    with open(clone / "README.md", "a") as readme:
+        readme.write("\nA new paragraph.\n")
+    _edit(clone / "scripts/figures.py", '"""Snakemake script', '"""The Snakemake script')
+    theory = _override(clone, theory={"z_target": 6.1})
+    planned, out = _dry(clone, theory)
+    assert "jam" not in planned, out[-3000:]
+    assert {"aggregate", "theory"} <= set(planned)
+
+
+def test_with_metadata_a_docstring_edit_reruns_nothing(origin, tmp_path):
+    """Where the jobs ran here (.snakemake exists), params and code triggers agree."""
+    work = tmp_path / "work"
+    shutil.copytree(origin, work, symlinks=True)
+    assert (work / ".snakemake").is_dir()
+    target = ("results_tiny/phi_rcp.nc",)
+    _edit(work / "src/loosejam/dem/forces.py", '"""', '"""Reworded docstring. ')
+    planned, out = _dry(work, targets=target)
+    assert planned == {}, out[-3000:]  # nothing: phi_rcp.nc was made here too
+    _edit(work / "src/loosejam/dem/forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140")
+    planned, out = _dry(work, targets=target)
+    assert planned.get("jam") == 2, out[-3000:]
+
+
+def test_a_stale_key_asked_for_by_name_is_refused(origin, tmp_path):
+    clone = _clone(origin, tmp_path / "clone")
+    args = ["--configfile", TINY]
+    done = _run(clone, "-m", "snakemake", "-n", "--cores", "1", *args,
+                "results_tiny/packings/Rr~0.85_Xs~0.1_seed~1_0123456789ab.nc", own_src=True)
+    assert done.returncode != 0
+    assert "not a packing of the current code" in done.stdout + done.stderr
+
+
+# --------------------------------------------------------------------------------------
+# verify (the drift guard) and prune
+# --------------------------------------------------------------------------------------
+
+def _archive_cmd(workdir: Path, *args: str, configs=(TINY,)):
+    extra = [f for c in configs for f in ("--configfile", c)]
+    return _run(workdir, "-m", "loosejam", "archive", *args, *extra)
+
+
+def test_verify_rejams_a_mono_and_a_binary_packing_bit_for_bit(origin, tmp_path):
+    clone = _clone(origin, tmp_path / "clone")
+    done = _archive_cmd(clone, "verify", "--n", "2")
+    assert done.returncode == 0, done.stdout + done.stderr[-3000:]
+    lines = done.stdout.splitlines()
+    assert len(lines) == 1 and "2 re-jammed bit for bit identical" in lines[0]
+    assert "Rr~1.0_Xs~0.0_seed~1_" in lines[0] and "Rr~0.85_Xs~0.1_seed~1_" in lines[0]
+    assert "2 of 2 needed packings archived, 0 stale" in lines[0]
+    for path in _packings(clone):  # the key is recorded in the file as well
+        with netCDF4.Dataset(path) as nc:
+            assert path.stem.endswith(nc.getncattr("archive_key")[:12])
+            inputs = json.loads(nc.getncattr("archive_key_inputs"))
+            assert inputs["simulation"]["n_particles"] == 64
+            assert inputs["positions"] == ("positions" in nc.variables)
+
+
+def test_verify_names_a_tampered_packing(origin, tmp_path):
+    clone = _clone(origin, tmp_path / "clone")
+    binary = next(p for p in _packings(clone) if "Rr~0.85" in p.name)
+    with netCDF4.Dataset(binary, "a") as nc:
+        nc["phi_j"][:] = nc["phi_j"][:] + 1e-12
+    done = _archive_cmd(clone, "verify", "--n", "2")
+    assert done.returncode == 1
+    assert len(done.stdout.splitlines()) == 1
+    assert "MISMATCH" in done.stdout and binary.name in done.stdout and "phi_j" in done.stdout
+    # A file whose recorded key is not its name's fails before any re-jam.
+    mono = next(p for p in _packings(clone) if "Rr~1.0" in p.name)
+    with netCDF4.Dataset(mono, "a") as nc:
+        nc.setncattr("archive_key", "0" * 64)
+    done = _archive_cmd(clone, "verify", "--n", "0")
+    assert done.returncode == 1 and mono.name in done.stdout and "recorded key" in done.stdout
+
+
+def test_verify_passes_in_one_line_when_the_archive_is_stale_or_absent(origin, tmp_path):
+    clone = _clone(origin, tmp_path / "clone")
+    stale = _override(clone, simulation={"protocol_settings": {"force_tol": 2.0e-7}})
+    done = _archive_cmd(clone, "verify", "--n", "2", configs=(TINY, stale))
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert len(done.stdout.splitlines()) == 1
+    assert "nothing to verify: 0 of 2 needed packings archived, 2 stale" in done.stdout
+    assert "simulation" in done.stdout  # what changed, from the stale files' key inputs
+    _edit(clone / "src/loosejam/dem/forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140")
+    done = _run(clone, "-m", "loosejam", "archive", "verify", "--configfile", TINY,
+                own_src=True)
+    assert done.returncode == 0 and "source dem/forces.py" in done.stdout
+    elsewhere = _override(clone, output_dir="results_none")
+    done = _archive_cmd(clone, "verify", configs=(TINY, elsewhere))
+    assert done.returncode == 0
+    assert done.stdout.splitlines() == [
+        "archive verify: nothing to verify: 0 of 2 needed packings archived, 0 stale "
+        "(no archive yet); a run recomputes them"]
+
+
+def test_prune_removes_only_what_no_current_key_names(origin, tmp_path):
+    clone = _clone(origin, tmp_path / "clone")
+    kept = _packings(clone)
+    old = kept[0].with_name(kept[0].name.rsplit("_", 1)[0] + "_0123456789ab.nc")
+    shutil.copy(kept[0], old)
+    done = _archive_cmd(clone, "prune", "--dry-run")
+    assert "would remove 1 stale files; kept 2" in done.stdout and old.exists()
+    done = _archive_cmd(clone, "prune")
+    assert done.returncode == 0 and "removed 1 stale files; kept 2" in done.stdout
+    assert _packings(clone) == kept
