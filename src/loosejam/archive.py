@@ -538,7 +538,7 @@ def verify(config: Mapping[str, Any], n: int = 2, out=sys.stdout) -> int:
 
     config = validate_config(config)
     packings = current_packings(config)
-    valid, missing, stale = archive_status(packings)
+    valid, _, stale = archive_status(packings)
     counts = f"{len(valid)} of {len(packings)} needed packings archived, {len(stale)} stale"
     if not valid:
         reason = _stale_reason(stale, packings) if stale else \

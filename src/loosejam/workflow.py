@@ -94,8 +94,9 @@ def run_jam_job(
 ) -> Path:
     """One jam job of the pipeline: the packing's dataset written atomically to ``path``.
 
-    ``attrs``: extra global attributes (the archive key, ``loosejam.archive``). A packing that does not converge is written with its status; only an exception in
-    the code itself (a bug) makes the job fail.
+    A packing that does not converge is written with its status; only an exception in
+    the code itself (a bug) makes the job fail. ``attrs``: extra global attributes
+    (the archive key, ``loosejam.archive``).
     """
     from .jamming import ProtocolSettings, jam_dataset, jam_packing
 
