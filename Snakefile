@@ -82,10 +82,8 @@ rule jam:
     output:
         f"{OUT}/packings/{archive.STEM}.nc",
     params:
-        point=JAM.instance,
-        simulation=archive.packing_simulation(FILLED["simulation"]),
-        save_positions=lambda wc: wants_positions(config, float(wc.Rr), float(wc.Xs)),
-        archive=lambda wc: archive.job_attrs(PACKINGS, wc),
+        # Exactly what the key hashes (point, resolved settings, positions, the key).
+        job=lambda wc: archive.job_spec(PACKINGS, wc),
     wildcard_constraints:
         key=rf"[0-9a-f]{{{archive.KEY_CHARS}}}",
     log:
@@ -98,8 +96,12 @@ rule jam:
         runtime=30,
     conda:
         "envs/loosejam.yaml"
-    script:
-        "scripts/jam.py"
+    # shell:, not script:: Snakemake reruns a script: job whose script is newer than its
+    # output, i.e. every archived packing of a fresh clone (checkout sets the times).
+    shell:
+        f"NUMBA_NUM_THREADS={{threads}} {sys.executable} "
+        f"{os.path.join(workflow.basedir, 'scripts', 'jam.py')} {{params.job:q}} "
+        "{output:q} 2> {log:q}"
 
 
 rule aggregate:

@@ -1,18 +1,17 @@
-"""Snakemake script: jam one (R_r, X_s, seed) packing -> results/packings/...nc."""
+"""The jam rule's command: jam one (R_r, X_s, seed) packing -> results/packings/...nc.
 
-import os
+    python scripts/jam.py JOB_JSON OUT    (JOB_JSON: loosejam.archive.job_spec)
+
+Run by ``shell:``, not ``script:``: Snakemake reruns ``script:`` jobs whose script is
+newer than their output, which in a fresh clone is every archived packing. Snakemake
+sets NUMBA_NUM_THREADS (the job's threads) in the command, before numba is imported.
+"""
+
+import json
 import sys
-
-# Snakemake gives parallelism across jobs: numba gets exactly the job's threads.
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # noqa: F821
 
 from loosejam.workflow import run_jam_job
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
-    point = snakemake.params.point  # noqa: F821
-    run_jam_job(
-        float(point["Rr"]), float(point["Xs"]), int(point["seed"]),
-        snakemake.params.simulation, snakemake.params.save_positions,  # noqa: F821
-        snakemake.output[0], attrs=snakemake.params.archive,  # noqa: F821
-    )
+job = json.loads(sys.argv[1])
+run_jam_job(job["size_ratio"], job["x_small"], job["seed"], job["simulation"],
+            job["save_positions"], sys.argv[2], attrs=job["attrs"])

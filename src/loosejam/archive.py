@@ -407,8 +407,10 @@ def current_packings(config: Mapping[str, Any],
     return out
 
 
-def job_attrs(packings: Mapping[tuple[float, float, int], Packing], wildcards) -> dict[str, str]:
-    """The key attributes of the jam job for Snakemake ``wildcards`` (Rr, Xs, seed, key).
+def job_spec(packings: Mapping[tuple[float, float, int], Packing], wildcards) -> str:
+    """The jam job of Snakemake ``wildcards`` (Rr, Xs, seed, key) as JSON: the point,
+    ``simulation`` (``packing_simulation``), ``save_positions`` and ``attrs`` (the key
+    attributes), all read from the key's inputs, so the job computes what its key says.
 
     Raises ArchiveError when the requested key is not the current one (a stale path
     asked for by name would otherwise get a file that its name misdescribes).
@@ -418,7 +420,10 @@ def job_attrs(packings: Mapping[tuple[float, float, int], Packing], wildcards) -
         raise ArchiveError(f"packing Rr~{wildcards.Rr}_Xs~{wildcards.Xs}_seed~{wildcards.seed}"
                            f"_{wildcards.key} is not a packing of the current code and "
                            "config: request the aggregate, not a stale key")
-    return packing.attrs()
+    return json.dumps({"size_ratio": packing.size_ratio, "x_small": packing.x_small,
+                       "seed": packing.seed, "simulation": packing.inputs["simulation"],
+                       "save_positions": packing.save_positions, "attrs": packing.attrs()},
+                      sort_keys=True)
 
 
 # --------------------------------------------------------------------------------------
