@@ -51,6 +51,8 @@ JAM = Paramspace(pd.DataFrame(jam_points(config), columns=["Rr", "Xs", "seed"]),
 # (normalised engine source, library versions, settings, point), so a packing is made
 # exactly when no file of its current key exists, with or without .snakemake metadata.
 PACKINGS = archive.current_packings(FILLED)
+# The jam rule's `python` is the one running Snakemake (the environment with loosejam).
+os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
 
 
 wildcard_constraints:
@@ -98,10 +100,9 @@ rule jam:
         "envs/loosejam.yaml"
     # shell:, not script:: Snakemake reruns a script: job whose script is newer than its
     # output, i.e. every archived packing of a fresh clone (checkout sets the times).
+    # No absolute paths in the command: with metadata, a moved clone would rerun all.
     shell:
-        f"NUMBA_NUM_THREADS={{threads}} {sys.executable} "
-        f"{os.path.join(workflow.basedir, 'scripts', 'jam.py')} {{params.job:q}} "
-        "{output:q} 2> {log:q}"
+        "NUMBA_NUM_THREADS={threads} python scripts/jam.py {params.job:q} {output:q} 2> {log:q}"
 
 
 rule aggregate:

@@ -149,7 +149,7 @@ def _run(workdir: Path, *args: str, own_src: bool = False, timeout: float = 300)
 
 
 def _dry(workdir: Path, *configfiles: str, targets: tuple[str, ...] = ()) -> tuple[dict, str]:
-    args = [f for c in (TINY, *configfiles) for f in ("--configfile", c)]
+    args = ["--configfile", TINY, *configfiles]  # one flag: a repeated one replaces
     done = _run(workdir, "-m", "snakemake", *targets, "-n", "--cores", "2", *args, own_src=True)
     out = done.stdout + done.stderr
     assert done.returncode == 0, out[-3000:]
