@@ -52,7 +52,8 @@ JAM = Paramspace(pd.DataFrame(jam_points(config), columns=["Rr", "Xs", "seed"]),
 # exactly when no file of its current key exists, with or without .snakemake metadata.
 PACKINGS = archive.current_packings(FILLED)
 # The jam rule's `python` is the one running Snakemake (the environment with loosejam).
-os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
+os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable),
+                                        os.environ.get("PATH", "")]))
 
 
 wildcard_constraints:
