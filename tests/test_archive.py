@@ -270,9 +270,9 @@ def test_with_metadata_a_docstring_edit_reruns_nothing(origin, tmp_path):
 
 def test_a_stale_key_asked_for_by_name_is_refused(origin, tmp_path):
     clone = _clone(origin, tmp_path / "clone")
-    args = ["--configfile", TINY]
-    done = _run(clone, "-m", "snakemake", "-n", "--cores", "1", *args,
-                "results_tiny/packings/Rr~0.85_Xs~0.1_seed~1_0123456789ab.nc", own_src=True)
+    done = _run(clone, "-m", "snakemake",
+                "results_tiny/packings/Rr~0.85_Xs~0.1_seed~1_0123456789ab.nc",
+                "-n", "--cores", "1", "--configfile", TINY, own_src=True)
     assert done.returncode != 0
     assert "not a packing of the current code" in done.stdout + done.stderr
 

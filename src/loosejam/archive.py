@@ -499,12 +499,26 @@ def _differences(archived: Path, fresh: Path) -> list[str]:
                 shown = f"{x.ravel()[0]!r} vs {y.ravel()[0]!r}" if x.size == 1 else \
                     f"{int(np.sum(x != y)) if x.shape == y.shape else 'shape'} elements"
                 out.append(f"{name} archived/recomputed {shown}")
-            elif a[name].attrs != b[name].attrs:
+            elif not _same_attrs(a[name].attrs, b[name].attrs, set()):
                 out.append(f"{name} attributes")
-        for attr in sorted((set(a.attrs) | set(b.attrs)) - skip_attrs):
-            if a.attrs.get(attr) != b.attrs.get(attr):
-                out.append(f"global attribute {attr}")
+        if not _same_attrs(a.attrs, b.attrs, skip_attrs):
+            out.append("global attributes")
     return out
+
+
+def _same_attrs(x: Mapping[str, Any], y: Mapping[str, Any], skip: set[str]) -> bool:
+    """Attribute dicts equal (arrays element-wise and by dtype), ``skip`` left out."""
+    import numpy as np
+
+    if set(x) - skip != set(y) - skip:
+        return False
+    for name in set(x) - skip:
+        u, v = np.asarray(x[name]), np.asarray(y[name])
+        if u.dtype != v.dtype or u.shape != v.shape or not (
+                np.array_equal(u, v, equal_nan=True) if u.dtype.kind in "fc"
+                else np.all(u == v)):
+            return False
+    return True
 
 
 def _choose(valid: Sequence[Packing], n: int) -> list[Packing]:
