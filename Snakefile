@@ -18,17 +18,12 @@
 import os
 import sys
 
-import pandas as pd
-from snakemake.utils import Paramspace, min_version
+from snakemake.utils import min_version
 
+from loosejam import archive
 from loosejam.config import validate_config
 from loosejam.io import source_hash
-from loosejam.workflow import (
-    accuracy_jobs,
-    canonical_point,
-    jam_points,
-    wants_positions,
-)
+from loosejam.workflow import accuracy_jobs, canonical_point
 
 min_version("8.0")
 
@@ -49,8 +44,13 @@ os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(f".numba_cache/{SOURCE}
 SIMULATION = config["simulation"]
 OUT = config["output_dir"]
 FIGURES = config["figures_dir"]
-JAM = Paramspace(pd.DataFrame(jam_points(config), columns=["Rr", "Xs", "seed"]),
-                 filename_params="*")
+# The packing archive (loosejam.archive): each packing's path ends in its validity key
+# (normalised engine source, library versions, settings, point), so a packing is made
+# exactly when no file of its current key exists, with or without .snakemake metadata.
+PACKINGS = archive.current_packings(config)
+# The jam rule's `python` is the one running Snakemake (the environment with loosejam).
+os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable),
+                                        os.environ.get("PATH", "")]))
 
 
 wildcard_constraints:
@@ -80,27 +80,30 @@ rule all:
 
 rule jam:
     output:
-        f"{OUT}/packings/{JAM.wildcard_pattern}.nc",
+        f"{OUT}/packings/{archive.STEM}.nc",
     params:
-        point=JAM.instance,
-        simulation=SIMULATION,
-        save_positions=lambda wc: wants_positions(config, float(wc.Rr), float(wc.Xs)),
-        source=SOURCE,
+        # Exactly what the key hashes (point, resolved settings, positions, the key).
+        job=lambda wc: archive.job_spec(PACKINGS, wc),
+    wildcard_constraints:
+        key=rf"[0-9a-f]{{{archive.KEY_CHARS}}}",
     log:
-        f"{OUT}/logs/jam/{JAM.wildcard_pattern}.log",
+        f"{OUT}/logs/jam/{archive.STEM}.log",
     benchmark:
-        f"{OUT}/benchmarks/jam/{JAM.wildcard_pattern}.tsv"
+        f"{OUT}/benchmarks/jam/{archive.STEM}.tsv"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=30,
-    script:
-        "scripts/jam.py"
+    # shell:, not script:: Snakemake reruns a script: job whose script is newer than its
+    # output, i.e. every archived packing of a fresh clone (checkout sets the times).
+    # No absolute paths in the command: with metadata, a moved clone would rerun all.
+    shell:
+        "NUMBA_NUM_THREADS={threads} python scripts/jam.py {params.job:q} {output:q} 2> {log:q}"
 
 
 rule aggregate:
     input:
-        expand(f"{OUT}/packings/{{pattern}}.nc", pattern=JAM.instance_patterns),
+        [str(p.path) for p in PACKINGS.values()],
     output:
         f"{OUT}/phi_rcp.nc",
     params:
@@ -136,9 +139,7 @@ def figure2_panels():
 
 def figure2_packings(wildcards):
     """The jam outputs that keep positions (the packings of Figure 2's panels)."""
-    return [f"{OUT}/packings/{pattern}.nc"
-            for pattern, row in zip(JAM.instance_patterns, JAM.dataframe.itertuples())
-            if wants_positions(config, float(row.Rr), float(row.Xs))]
+    return [str(p.path) for p in PACKINGS.values() if p.save_positions]
 
 
 rule valley:

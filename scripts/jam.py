@@ -1,25 +1,26 @@
-"""Snakemake script: jam one (R_r, X_s, seed) packing -> results/packings/...nc.
+"""The jam rule's command: jam one (R_r, X_s, seed) packing -> results/packings/...nc.
 
-Progress lines go to the rule's log. The packing's one summary line goes to the log,
-to stdout (Snakemake shows it on the terminal) and is appended to
+    python scripts/jam.py JOB_JSON OUT    (JOB_JSON: loosejam.archive.job_spec)
+
+Run by ``shell:``, not ``script:``: Snakemake reruns ``script:`` jobs whose script is
+newer than their output, which in a fresh clone is every archived packing. Snakemake
+sets NUMBA_NUM_THREADS (the job's threads) in the command, before numba is imported.
+Progress lines go to stderr (the rule's log). The packing's one summary line goes to
+the log, to stdout (Snakemake shows it on the terminal) and is appended to
 <output_dir>/logs/progress.log, which `tail -f` follows on any executor.
 """
 
-import os
+import json
 import sys
 from pathlib import Path
 
-# Snakemake gives parallelism across jobs: numba gets exactly the job's threads.
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # noqa: F821
-
 from loosejam.workflow import run_jam_job
 
-log_path = Path(snakemake.log[0])  # noqa: F821  <output_dir>/logs/jam/<point>.log
-with open(log_path, "w") as log, open(log_path.parents[1] / "progress.log", "a") as progress:
-    sys.stderr = log
-    point = snakemake.params.point  # noqa: F821
-    run_jam_job(
-        float(point["Rr"]), float(point["Xs"]), int(point["seed"]),
-        snakemake.params.simulation, snakemake.params.save_positions,  # noqa: F821
-        snakemake.output[0], summary=(sys.stdout, log, progress),  # noqa: F821
-    )
+job = json.loads(sys.argv[1])
+out = Path(sys.argv[2])  # <output_dir>/packings/<stem>.nc
+progress_path = out.parents[1] / "logs" / "progress.log"
+progress_path.parent.mkdir(parents=True, exist_ok=True)
+with open(progress_path, "a") as progress:
+    run_jam_job(job["size_ratio"], job["x_small"], job["seed"], job["simulation"],
+                job["save_positions"], out, attrs=job["attrs"],
+                summary=(sys.stdout, sys.stderr, progress))

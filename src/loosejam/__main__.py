@@ -67,6 +67,9 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Run a benchmark; loosejam bench NAME --help "
                            "shows its options.", add_help=False)
     bench.add_argument("args", nargs=argparse.REMAINDER, help="NAME [ARGS ...]")
+    from .archive import add_parser
+
+    add_parser(sub)  # loosejam archive {verify,prune}
     return parser
 
 
@@ -123,6 +126,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "warm":
         warm()
         return 0
+    if args.command == "archive":
+        from . import archive
+
+        return archive.main(args)
     from .jamming import composition
     from .workflow import run_jam_job
 

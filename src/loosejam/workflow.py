@@ -89,6 +89,7 @@ def wants_positions(config: Mapping[str, Any], size_ratio: float, x_small: float
 def run_jam_job(
     size_ratio: float, x_small: float, seed: int, simulation: Mapping[str, Any],
     save_positions: bool, path: str | Path, summary=None,
+    attrs: Mapping[str, str] | None = None,
 ) -> Path:
     """One packing, written atomically to ``path``: the CLI's ``jam`` and the jam rule.
 
@@ -99,7 +100,8 @@ def run_jam_job(
     (default: sys.stdout, which Snakemake shows on the terminal).
 
     A packing that does not converge is written with its status; only an exception in
-    the code itself (a bug) makes the job fail.
+    the code itself (a bug) makes the job fail. ``attrs``: extra global attributes
+    (the archive key, ``loosejam.archive``).
     """
     from .jamming import ProtocolSettings, jam_dataset, jam_packing, summary_line
 
@@ -107,6 +109,7 @@ def run_jam_job(
     result = jam_packing(size_ratio, x_small, seed, simulation["n_particles"], settings)
     ds = jam_dataset(result, save_positions=save_positions)
     ds.attrs.update(provenance_attrs("loosejam: one jammed packing"))
+    ds.attrs.update(attrs or {})
     out = write_dataset(ds, path)
     line = summary_line(result)
     for stream in (sys.stdout,) if summary is None else summary:
