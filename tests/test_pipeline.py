@@ -86,7 +86,7 @@ def test_each_packing_leaves_one_summary_line_on_the_terminal_and_in_its_log(ci_
         for m in points:
             phi = float(ds.phi_j.sel(Rr=float(m[1]), Xs=float(m[2]), seed=int(m[3])))
             assert f"phi_J={phi:.7f}" in m[0]
-    log = ci_local_run.workdir / "results_ci/logs/jam/Rr~0.85_Xs~0.1_seed~1.log"
+    (log,) = (ci_local_run.workdir / "results_ci/logs/jam").glob("Rr~0.85_Xs~0.1_seed~1_*.log")
     assert log.read_text().splitlines()[-1].startswith("[jam] Rr=0.8500 Xs=0.1000 seed=1 ")
     # the same lines, one per packing, in the file `tail -f` follows
     progress = (ci_local_run.workdir / "results_ci/logs/progress.log").read_text()
@@ -155,7 +155,7 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
 
 def test_truncated_packing_is_reported_removed_and_only_it_recomputed(ci_run):
     packings = ci_run / "results_ci" / "packings"
-    victim = packings / "Rr~0.85_Xs~0.5_seed~2.nc"
+    (victim,) = packings.glob("Rr~0.85_Xs~0.5_seed~2_*.nc")
     data = victim.read_bytes()
     victim.write_bytes(data[: len(data) // 2])  # a full disk or an interrupted copy
     before = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc") if p != victim}
