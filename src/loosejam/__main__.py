@@ -102,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"[jam] {out.status}: phi_j={out.phi_j:.7f} +- {out.phi_j_err:.1e} "
         f"z_backbone={result.observables.z_backbone:.4f} evals={result.force_evaluations} "
-        f"cpu={result.cpu_seconds:.1f}s {out.reason}",
+        f"cpu={result.cpu_seconds:.1f}s capped={out.capped_minimisations} {out.reason}",
         file=sys.stderr,
     )
     return 0

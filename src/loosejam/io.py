@@ -80,6 +80,7 @@ VARIABLES: dict[str, dict[str, str]] = {
                          "(q6 coherence > 0.7 on >= 7 bonds)", "units": "1"},
     "force_evaluations": {"long_name": "force evaluations spent on the packing", "units": "1"},
     "cpu_seconds": {"long_name": "CPU time of the protocol (one thread)", "units": "s"},
+    "capped_minimisations": {"long_name": "minimisations stopped at max_steps", "units": "1"},
     "n_small": {"long_name": "number of small spheres, floor(X_s N + 1/2)", "units": "1"},
     "status": {"long_name": "status of the packing", "units": "1"},
     "status_reason": {"long_name": "why a packing is not ok (empty if ok)", "units": "1"},

@@ -97,7 +97,7 @@ def test_set_overrides_reach_physics_and_bad_ones_fail_first(capsys):
     assert "pressure_floor" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         bench.main(["precision", "--set", "pressure_floor=1e-7"])
-    assert "--set applies to cost and physics" in capsys.readouterr().err
+    assert "--set applies to cost, physics and evals" in capsys.readouterr().err
 
 
 def test_precision_summarises_the_printed_changes_per_notch(capsys):
@@ -117,3 +117,19 @@ def test_precision_summarises_the_printed_changes_per_notch(capsys):
     worst = float(re.search(r"max_abs_change=(\S+)", out)[1])
     assert worst == pytest.approx(max(notches[k][0] for k in notches
                                       if k != "steps_per_decade+1"), rel=1e-2, abs=1e-14)
+
+
+def test_evals_study_ends_with_the_median_of_its_packings(capsys):
+    # Brute force from the printed packings: the last line is the median of their
+    # force evaluations, the two lines before it the median CPU time and the most
+    # capped minimisations of any packing.
+    bench.main(["evals", "--n", "48", "--seeds", "1,2,3", "--points", "mono,0.9:0.1"])
+    lines = capsys.readouterr().out.strip().splitlines()
+    packings = [dict(re.findall(r"(\w+)=(\S+)", line.split(":", 1)[1]))
+                for line in lines if line.startswith("packing ")]
+    assert len(packings) == 6 and all(p["status"] == "ok" for p in packings)
+    evals = sorted(int(p["evals"]) for p in packings)
+    assert lines[-1] == f"evals_per_packing_median={0.5 * (evals[2] + evals[3]):.10g}"
+    cpu = sorted(float(p["cpu"]) for p in packings)
+    assert float(lines[-3].split("=")[1]) == pytest.approx(0.5 * (cpu[2] + cpu[3]), abs=0.06)
+    assert lines[-2] == f"capped_minimisations_max={max(int(p['capped']) for p in packings)}"

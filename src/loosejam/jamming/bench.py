@@ -15,13 +15,17 @@ Studies (each prints one line per packing and name=value summary lines):
   phi_J - phi_J(mono) paired by seed and the change of the offset to the reference
   (``offset_shift``), each with its standard error over seeds.
 * ``cost``: the default protocol at ``--n`` (5000): ``median_cpu_seconds=<value>`` last.
+* ``evals``: the default protocol on mono and (0.9, 0.1), seeds 1-5 at N = 5000
+  (unless ``--n`` / ``--seeds``): per packing force evaluations, capped minimisations,
+  phi_J, CPU s; ``cpu_seconds_median``, ``capped_minimisations_max`` and
+  ``evals_per_packing_median=<value>`` last.
 * ``physics``: mono and the 50:50 R_r = 1/1.4 mixture: mean phi_J, backbone Z, Q6.
 
 Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs"),
 ``--jobs`` (compare: packings in parallel processes; same table as serial),
 ``--bisect-tol`` (compare: the bisection's tolerance), ``--cache DIR`` (compare:
 resumable; finished packings are stored in DIR and not rerun), ``--set KEY=VALUE``
-(cost, physics: a ``ProtocolSettings`` field other than the default's, as for
+(cost, physics, evals: a ``ProtocolSettings`` field other than the default's, as for
 ``python -m loosejam jam``).
 All CPU times are of one thread (``time.process_time``). Results go to stdout, the
 packings' progress lines (at most one per packing every 2 s) to stderr.
@@ -97,7 +101,7 @@ def _line(point, seed, values, result) -> str:
         f"status={o.status} phi_j={o.phi_j:.7f} err={o.phi_j_err:.1e} "
         f"z_backbone={result.observables.z_backbone:.4f} q6={result.observables.q6:.4f} "
         f"crystal={result.observables.crystal_fraction:.3f} evals={result.force_evaluations} "
-        f"cpu={result.cpu_seconds:.1f}"
+        f"cpu={result.cpu_seconds:.1f} capped={o.capped_minimisations}"
     )
 
 
@@ -235,6 +239,29 @@ def cost(points, seeds, n, settings=None) -> None:
     print(f"median_cpu_seconds={statistics.median(r.cpu_seconds for r in results):.1f}")
 
 
+def evals(points, seeds, n, settings=None) -> None:
+    """Force evaluations per packing of the default protocol (issue #17's measure).
+
+    One line per packing (its evaluations, minimisations stopped at max_steps, phi_J,
+    CPU seconds), then ``cpu_seconds_median=``, ``capped_minimisations_max=`` and last
+    ``evals_per_packing_median=<value>``. Evaluations are deterministic (the figure
+    to quote); CPU seconds are those of this one run. ``settings`` as for ``cost``.
+    """
+    results = []
+    for point in points:
+        for seed in seeds:
+            result = _jam(point, seed, n, settings or {})
+            results.append(result)
+            print(f"packing Rr={point[0]:.4f} Xs={point[1]:.4f} seed={seed} n={n}: "
+                  f"status={result.outcome.status} evals={result.force_evaluations} "
+                  f"capped={result.outcome.capped_minimisations} "
+                  f"phi_j={result.outcome.phi_j:.7f} cpu={result.cpu_seconds:.1f}", flush=True)
+    print(f"cpu_seconds_median={statistics.median(r.cpu_seconds for r in results):.1f}")
+    print(f"capped_minimisations_max={max(r.outcome.capped_minimisations for r in results)}")
+    median = statistics.median(r.force_evaluations for r in results)
+    print(f"evals_per_packing_median={median:.10g}")
+
+
 def physics(points, seeds, n, settings=None) -> None:
     """Mean phi_J, backbone Z and Q6 per point (``settings`` as for ``cost``)."""
     for point in points:
@@ -250,15 +277,20 @@ def physics(points, seeds, n, settings=None) -> None:
         )
 
 
-STUDIES = {"precision": precision, "compare": compare, "cost": cost, "physics": physics}
+STUDIES = {"precision": precision, "compare": compare, "cost": cost, "physics": physics,
+           "evals": evals}
+#: (N, seeds) of a study when --n / --seeds are not given: ``evals`` is issue #17's
+#: measure (N = 5000, seeds 1-5), the others the README's (N = 1000, seeds 1-8).
+DEFAULT_RUN = {"evals": (5000, "1,2,3,4,5")}
 
 
 def main(argv: list[str] | None = None) -> None:
     """Run one study."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("study", choices=sorted(STUDIES))
-    parser.add_argument("--n", type=int, default=1000)
-    parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8")
+    parser.add_argument("--n", type=int, default=None, help="N (default 1000; evals 5000)")
+    parser.add_argument("--seeds", default=None,
+                        help="comma list (default 1,...,8; evals 1,...,5)")
     parser.add_argument("--points", default="mono,0.9:0.1")
     parser.add_argument("--protocols", default=",".join(PROTOCOL_VARIANTS),
                         help=f"compare: comma list of {sorted(PROTOCOL_VARIANTS)}")
@@ -270,8 +302,12 @@ def main(argv: list[str] | None = None) -> None:
                         help="compare: the bisection's tolerance on phi "
                         f"(default {ProtocolSettings().bisect_tol:g})")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="cost, physics: override a ProtocolSettings field (repeatable)")
+                        help="cost, physics, evals: override a ProtocolSettings field "
+                        "(repeatable)")
     args = parser.parse_args(argv)
+    n_default, seeds_default = DEFAULT_RUN.get(args.study, (1000, "1,2,3,4,5,6,7,8"))
+    args.n = n_default if args.n is None else args.n
+    args.seeds = seeds_default if args.seeds is None else args.seeds
     seeds = [int(s) for s in args.seeds.split(",")]
     print(f"study={args.study} n={args.n} seeds={seeds}", file=sys.stderr)
     if args.study == "compare":
@@ -288,8 +324,8 @@ def main(argv: list[str] | None = None) -> None:
     if not args.set:
         STUDIES[args.study](_points(args.points), seeds, args.n)
         return
-    if args.study not in ("cost", "physics"):
-        parser.error(f"--set applies to cost and physics, not {args.study}")
+    if args.study not in ("cost", "physics", "evals"):
+        parser.error(f"--set applies to cost, physics and evals, not {args.study}")
     try:
         settings = _overrides(args.set)
         ProtocolSettings(**settings)  # a bad field or value fails before any work

@@ -93,6 +93,7 @@ def jam_dataset(result: JamResult, save_positions: bool = False) -> xr.Dataset:
         "q6": obs.q6,
         "crystal_fraction": obs.crystal_fraction,
         "force_evaluations": result.force_evaluations,
+        "capped_minimisations": out.capped_minimisations,
         "cpu_seconds": result.cpu_seconds,
         "n_small": result.comp.n_small,
         "status": STATUS_FLAGS[out.status],

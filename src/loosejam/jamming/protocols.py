@@ -85,6 +85,21 @@ class ProtocolSettings:
     adaptive_dt: bool = True
     dt_factor: float = 0.025
     fire: dict[str, Any] = field(default_factory=dict)
+    # Cost levers of the extrapolation (issue #17); see decompress_and_fit.
+    # warm_start: start each decompression trial from the secant prediction of the
+    # branch (x_k + c (x_k - x_{k-1}), c the ratio of the phi steps) instead of the
+    # last minimum: the non-affine response lives in the soft modes FIRE relaxes slowest.
+    warm_start: bool = False
+    # coarse_steps_per_decade: pressure rungs per decade above the fit window (0: the
+    # same as steps_per_decade); points there only carry the branch to the window.
+    coarse_steps_per_decade: int = 0
+    # rungs: aim every step at a fixed rung floor * 10^(k / steps_per_decade) (the last
+    # one the floor itself), and fit the rungs of the lowest fit_decades; without it the
+    # ladder is relative to the last pressure reached and may end with a tiny extra step.
+    rungs: bool = False
+    # quench_force_tol: force tolerance of the quench's own minimisation (0: force_tol);
+    # its state only starts the branch, far above the fit window.
+    quench_force_tol: float = 0.0
 
     def __post_init__(self) -> None:
         if self.protocol not in PROTOCOLS:
@@ -107,6 +122,12 @@ class ProtocolSettings:
             value = getattr(self, name)
             if int(value) != value or value < 1:
                 raise ValueError(f"{name}={value!r}: must be an integer >= 1")
+        if int(self.coarse_steps_per_decade) != self.coarse_steps_per_decade or (
+                self.coarse_steps_per_decade < 0):
+            raise ValueError(f"coarse_steps_per_decade={self.coarse_steps_per_decade!r}: "
+                             "must be an integer >= 0")
+        if not (math.isfinite(self.quench_force_tol) and self.quench_force_tol >= 0):
+            raise ValueError(f"quench_force_tol={self.quench_force_tol!r}: must be >= 0")
         if not (0.0 <= self.energy_tol):
             raise ValueError(f"energy_tol={self.energy_tol!r}: must be >= 0")
 
@@ -156,6 +177,7 @@ class Outcome:
     status: str = "ok"
     reason: str = ""
     trace: list[tuple[float, float]] = field(default_factory=list)
+    capped_minimisations: int = 0
 
 
 class Driver:
@@ -169,6 +191,8 @@ class Driver:
         self.force_evaluations = 0
         self.minimisations = 0
         self.unconverged = 0
+        # minimisations that stopped at max_steps (the packing records it; issue #17)
+        self.capped_minimisations = 0
         self.label = label
         self._progress = progress
         self._last_report = -math.inf
@@ -190,7 +214,8 @@ class Driver:
         return replace(self.scene, fire=fire)
 
     def minimise(
-        self, state: State, force_hint: float | None = None, decide: bool = False
+        self, state: State, force_hint: float | None = None, decide: bool = False,
+        force_tol: float | None = None,
     ) -> MinimiseResult:
         """Minimise ``state`` in place; raise BudgetExceeded past the budget.
 
@@ -200,6 +225,9 @@ class Driver:
         in chunks of ``max_steps`` until it converges: an unjammed state near phi_J
         relaxes slowly, and stopping it early would call it jammed. Each further
         chunk takes its time step from the mean contact force of the previous one.
+        ``force_tol``: this minimisation's relative force tolerance (None: the
+        settings'). A minimisation that stops at ``max_steps`` is counted in
+        ``capped_minimisations`` (a ``decide`` chunk that is continued is not).
         """
         s = self.settings
         while True:
@@ -210,7 +238,8 @@ class Driver:
                 )
             result = minimise(
                 state, self._scene_for(force_hint), max_steps=min(s.max_steps, left),
-                force_tol=s.force_tol, energy_tol=s.energy_tol,
+                force_tol=s.force_tol if force_tol is None else force_tol,
+                energy_tol=s.energy_tol,
             )
             self.force_evaluations += result.force_evaluations
             self.minimisations += 1
@@ -222,6 +251,8 @@ class Driver:
             # every chunk (the paper rule at N = 5000 stalled for an hour this way).
             if result.mean_contact_force > 0.0:
                 force_hint = result.mean_contact_force
+        if result.reason == "max_steps":
+            self.capped_minimisations += 1
         if not result.converged:
             self.unconverged += 1
             if self.force_evaluations >= s.max_force_evaluations:
@@ -314,6 +345,31 @@ def _fit(points: np.ndarray, exponent: float) -> tuple[float, float, float]:
     return float(phi_j), err, float(slope)
 
 
+def _rung_target(s: ProtocolSettings, pressure: float) -> float:
+    """The next pressure to aim at from ``pressure`` (eps/d_l^3), for ``rungs``.
+
+    Rungs: floor * 10^(k / steps_per_decade), k = 0, 1, ..., inside the fit window
+    (the lowest ``fit_decades``); above it floor * 10^fit_decades * 10^(k / coarse),
+    coarse = ``coarse_steps_per_decade`` (or steps_per_decade when 0). The target is
+    the highest rung below ``pressure`` divided by sqrt(ratio) (so that a landing a
+    few per cent above a rung does not ask for a tiny step to it).
+    """
+    floor = s.law_pressure_floor
+    fine = s.steps_per_decade
+    coarse = s.coarse_steps_per_decade or fine
+    top = floor * 10.0**s.fit_decades
+    margin = 10.0 ** (0.5 / fine)  # half a fine rung, in log p
+    if pressure > top * margin:
+        k = math.ceil(math.log10(pressure / (top * margin)) * coarse) - 1
+        return top * 10.0 ** (k / coarse)
+    k = math.ceil(math.log10(pressure / (floor * margin)) * fine) - 1
+    return floor * 10.0 ** (max(k, 0) / fine)
+
+
+def _minimum_image(delta: np.ndarray, box: np.ndarray) -> np.ndarray:
+    return delta - box * np.rint(delta / box)
+
+
 def decompress_and_fit(
     driver: Driver, state: State, result: MinimiseResult, slope_from=None
 ) -> Outcome:
@@ -326,15 +382,28 @@ def decompress_and_fit(
     with p <= floor * 10^fit_decades of the one branch followed. ``slope_from``: the
     (phi, p) points of the compression that prepared the state, used only for the
     first step's slope (a barely jammed state unjams under a blind first step).
+
+    With ``rungs`` the targets are the fixed rungs of :func:`_rung_target` (the last
+    step aims at the floor, fit points are those within half a rung of the window's
+    top), and the descent stops at the first state within half a rung of the floor.
+    With ``warm_start`` each trial starts from the secant prediction of the branch:
+    x_k + (dphi / dphi_k) (x_k - x_{k-1}) (minimum image), dphi the trial's step and
+    dphi_k the last one, instead of x_k.
     """
     s = driver.settings
     alpha = s.force_exponent
     ratio = 10.0 ** (-1.0 / s.steps_per_decade)
     points = [(state.phi, result.pressure)]
     current, current_result = state, result
+    previous = None
     floor = s.law_pressure_floor
-    while current_result.pressure > 1.1 * floor:  # within 10 % of the floor is there
-        target = max(current_result.pressure * ratio, floor * 0.999)
+    margin = 10.0 ** (0.5 / s.steps_per_decade)
+    done = margin * floor if s.rungs else 1.1 * floor  # within 10 % of the floor is there
+    while current_result.pressure > done:
+        if s.rungs:
+            target = _rung_target(s, current_result.pressure)
+        else:
+            target = max(current_result.pressure * ratio, floor * 0.999)
         y_now, y_target = current_result.pressure ** (1 / alpha), target ** (1 / alpha)
         known = points if len(points) >= 2 else (slope_from or [])
         if len(known) >= 2:
@@ -346,8 +415,18 @@ def decompress_and_fit(
             slope = y_now / 0.01  # first step: assume phi_J about 0.01 below
         dphi = min((y_now - y_target) / slope, s.max_dphi)
         hint = current_result.mean_contact_force * target / current_result.pressure
+        secant = None
+        if s.warm_start and previous is not None:
+            secant = _minimum_image(current.positions - previous.positions, current.box)
+            last_dphi = previous.phi - current.phi
         for _attempt in range(7):
-            trial, trial_result = _trial(driver, current, current.phi - dphi, hint)
+            trial = current.copy()
+            set_phi(trial, current.phi - dphi)
+            if secant is not None:
+                x = trial.positions + (dphi / last_dphi) * secant
+                x -= current.box * np.floor(x / current.box)
+                trial.positions = np.where(x >= current.box, x - current.box, x)
+            trial_result = driver.minimise(trial, hint)
             # A jammed state that ran out of FIRE steps is kept (counted in the
             # reason): its pressure is far more precise than the fit needs (~1 %).
             if driver.jammed(trial_result):
@@ -355,11 +434,12 @@ def decompress_and_fit(
             dphi *= 0.5
         else:
             break  # the branch ends above the floor; fit what we have
-        current, current_result = trial, trial_result
+        previous, current, current_result = current, trial, trial_result
         points.append((current.phi, current_result.pressure))
         driver.report("decompress", current, current_result)
     data = np.array(points)
-    low = data[data[:, 1] <= floor * 10.0**s.fit_decades * 1.0001]
+    window = floor * 10.0**s.fit_decades * (margin if s.rungs else 1.0001)
+    low = data[data[:, 1] <= window]
     if low.shape[0] < 3:
         low = data[-3:]
     phi_j, err, _ = _fit(low, alpha)
@@ -406,7 +486,8 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
                 set_phi(prepared, max(settings.quench_phi, state.phi))
                 # The scene's default dt: a larger dt_max from the stiffness hint
                 # measured slower here (FIRE restarts on the heavy quench overlaps).
-                prepared_result = driver.minimise(prepared)
+                prepared_result = driver.minimise(
+                    prepared, force_tol=settings.quench_force_tol or None)
                 if not driver.jammed(prepared_result):
                     raise _NotJammed(f"quench to phi={settings.quench_phi} did not jam")
             driver.report("prepared", prepared, prepared_result, force=True)
@@ -414,12 +495,15 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
         else:
             outcome = uniaxial_to_z(driver, state, start)
     except BudgetExceeded as exc:
-        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc)), driver
+        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc),
+                       capped_minimisations=driver.capped_minimisations), driver
     except _NotJammed as exc:
-        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc)), driver
+        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc),
+                       capped_minimisations=driver.capped_minimisations), driver
     if not math.isfinite(outcome.phi_j):
         outcome.status, outcome.reason = "not converged", "fit failed (too few points)"
         outcome.phi_j = math.nan
+    outcome.capped_minimisations = driver.capped_minimisations
     if driver.unconverged:
         outcome.reason = (outcome.reason + "; " if outcome.reason else "") + (
             f"{driver.unconverged} of {driver.minimisations} minimisations hit max_steps"
