@@ -221,3 +221,55 @@ def test_each_decide_chunk_takes_its_time_step_from_the_contact_forces(monkeypat
     # scene's dt follows them (dt ~ f^(-1/6) for Hertz).
     assert all(h > 0 for h in hints[1:])
     assert driver._scene_for(hints[-1]).fire.dt_start != driver.scene.fire.dt_start
+
+
+@pytest.mark.parametrize("coarse", [0.0, 0.25, 1.0, 3.0])
+def test_rung_ladder_ends_on_the_floor_and_fits_the_window_rungs(coarse):
+    # Follow the ladder from a quench-like pressure, landing exactly on every target:
+    # each target lies below the pressure it starts from, the last is the floor, the
+    # window (lowest fit_decades) holds steps_per_decade * fit_decades + 1 rungs, and
+    # coarse rungs above it are spaced 10^(1/coarse) (straight to the top when < 1).
+    s = ProtocolSettings(rungs=True, coarse_steps_per_decade=coarse)
+    floor, top = s.pressure_floor, s.pressure_floor * 10.0**s.fit_decades
+    p, visited = 2.2e-3, []
+    while p > floor * 10 ** (0.5 / s.steps_per_decade):
+        target = protocols._rung_target(s, p)
+        assert target < p
+        visited.append(target)
+        p = target
+    assert visited[-1] == pytest.approx(floor, rel=1e-12)
+    window = [v for v in visited if v <= top * 1.0001]
+    expected = floor * 10.0 ** (np.arange(3, -1, -1) / 3)
+    np.testing.assert_allclose(window, expected, rtol=1e-12)
+    above = np.array(sorted([top, *[v for v in visited if v > top * 1.0001]], reverse=True))
+    spacing = np.log10(above[:-1] / above[1:]) if above.size > 1 else np.array([])
+    per_decade = coarse or s.steps_per_decade
+    if per_decade >= 1:
+        np.testing.assert_allclose(spacing, 1 / per_decade, rtol=1e-9)
+    else:
+        assert above.size == 1  # from 2.2e-3 straight to the window's top
+    # a landing a few per cent above a rung is that rung: no tiny extra step to it
+    assert protocols._rung_target(s, 1.05 * expected[1]) == pytest.approx(expected[2])
+    assert protocols._rung_target(s, 1.05 * floor * 10 ** (1 / 3)) == pytest.approx(floor)
+
+
+def test_capped_minimisations_are_counted_and_reported(monkeypatch):
+    # Brute force twin: count the Driver's minimisations that came back stopped at
+    # max_steps (a decide chunk that is continued comes back converged).
+    reasons, real = [], protocols.Driver.minimise
+
+    def spy(self, *args, **kwargs):
+        result = real(self, *args, **kwargs)
+        reasons.append(result.reason)
+        return result
+
+    monkeypatch.setattr(protocols.Driver, "minimise", spy)
+    result = _jam(1.0, 0.0, 1, 64, max_steps=300)
+    capped = reasons.count("max_steps")
+    assert capped > 0 and result.outcome.capped_minimisations == capped
+    assert result.outcome.reason.startswith(f"{capped} of ")  # of all FIRE runs
+    assert jam_dataset(result).capped_minimisations.item() == capped
+    reasons.clear()
+    default = _jam(1.0, 0.0, 1, 64)
+    assert default.outcome.capped_minimisations == 0 and "max_steps" not in reasons
+    assert jam_dataset(default).capped_minimisations.item() == 0

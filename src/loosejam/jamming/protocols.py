@@ -65,7 +65,7 @@ class ProtocolSettings:
     phi_start: float = 0.55
     force_tol: float = 1e-7
     energy_tol: float = 1e-16
-    max_steps: int = 50_000
+    max_steps: int = 100_000
     max_force_evaluations: int = 20_000_000
     skin: float = 0.3
     # compression (bisect and the 'compress' preparation)
@@ -85,21 +85,24 @@ class ProtocolSettings:
     adaptive_dt: bool = True
     dt_factor: float = 0.025
     fire: dict[str, Any] = field(default_factory=dict)
-    # Cost levers of the extrapolation (issue #17); see decompress_and_fit.
-    # warm_start: start each decompression trial from the secant prediction of the
-    # branch (x_k + c (x_k - x_{k-1}), c the ratio of the phi steps) instead of the
-    # last minimum: the non-affine response lives in the soft modes FIRE relaxes slowest.
-    warm_start: bool = False
+    # Cost levers of the extrapolation (issue #17); see decompress_and_fit. Today's
+    # protocol before #17: rungs=False, coarse_steps_per_decade=0, quench_force_tol=0,
+    # quench_dt_start=0, max_steps=50000 (1-2 of 14 minimisations at N = 5000 stopped
+    # at that cap; the minimisations do converge, after a longer rearrangement).
     # coarse_steps_per_decade: pressure rungs per decade above the fit window (0: the
-    # same as steps_per_decade); points there only carry the branch to the window.
-    coarse_steps_per_decade: int = 0
+    # same as steps_per_decade; < 1: straight at the window's top, max_dphi permitting);
+    # points there only carry the branch to the window.
+    coarse_steps_per_decade: float = 1.0
     # rungs: aim every step at a fixed rung floor * 10^(k / steps_per_decade) (the last
     # one the floor itself), and fit the rungs of the lowest fit_decades; without it the
     # ladder is relative to the last pressure reached and may end with a tiny extra step.
-    rungs: bool = False
+    rungs: bool = True
     # quench_force_tol: force tolerance of the quench's own minimisation (0: force_tol);
     # its state only starts the branch, far above the fit window.
-    quench_force_tol: float = 0.0
+    quench_force_tol: float = 1e-3
+    # quench_dt_start: FIRE's first time step (t0) in the quench's minimisation (0: the
+    # scene's, 0.02; dt_max = 10 dt_start); unless the fire dict fixes dt_start.
+    quench_dt_start: float = 0.07
 
     def __post_init__(self) -> None:
         if self.protocol not in PROTOCOLS:
@@ -122,12 +125,14 @@ class ProtocolSettings:
             value = getattr(self, name)
             if int(value) != value or value < 1:
                 raise ValueError(f"{name}={value!r}: must be an integer >= 1")
-        if int(self.coarse_steps_per_decade) != self.coarse_steps_per_decade or (
-                self.coarse_steps_per_decade < 0):
+        if not (math.isfinite(self.coarse_steps_per_decade)
+                and self.coarse_steps_per_decade >= 0):
             raise ValueError(f"coarse_steps_per_decade={self.coarse_steps_per_decade!r}: "
-                             "must be an integer >= 0")
-        if not (math.isfinite(self.quench_force_tol) and self.quench_force_tol >= 0):
-            raise ValueError(f"quench_force_tol={self.quench_force_tol!r}: must be >= 0")
+                             "must be a number >= 0")
+        for name in ("quench_force_tol", "quench_dt_start"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name}={value!r}: must be a finite number >= 0")
         if not (0.0 <= self.energy_tol):
             raise ValueError(f"energy_tol={self.energy_tol!r}: must be >= 0")
 
@@ -215,7 +220,7 @@ class Driver:
 
     def minimise(
         self, state: State, force_hint: float | None = None, decide: bool = False,
-        force_tol: float | None = None,
+        force_tol: float | None = None, dt_start: float | None = None,
     ) -> MinimiseResult:
         """Minimise ``state`` in place; raise BudgetExceeded past the budget.
 
@@ -226,8 +231,10 @@ class Driver:
         relaxes slowly, and stopping it early would call it jammed. Each further
         chunk takes its time step from the mean contact force of the previous one.
         ``force_tol``: this minimisation's relative force tolerance (None: the
-        settings'). A minimisation that stops at ``max_steps`` is counted in
-        ``capped_minimisations`` (a ``decide`` chunk that is continued is not).
+        settings'). ``dt_start``: FIRE's first time step (t0) instead of the one from
+        the hint (ignored when the settings' fire dict fixes it). A minimisation that
+        stops at ``max_steps`` is counted in ``capped_minimisations`` (a ``decide``
+        chunk that is continued is not).
         """
         s = self.settings
         while True:
@@ -236,8 +243,11 @@ class Driver:
                 raise BudgetExceeded(
                     f"budget of {s.max_force_evaluations} force evaluations spent"
                 )
+            scene = self._scene_for(force_hint)
+            if dt_start is not None and "dt_start" not in s.fire:
+                scene = replace(scene, fire=replace(scene.fire, dt_start=dt_start))
             result = minimise(
-                state, self._scene_for(force_hint), max_steps=min(s.max_steps, left),
+                state, scene, max_steps=min(s.max_steps, left),
                 force_tol=s.force_tol if force_tol is None else force_tol,
                 energy_tol=s.energy_tol,
             )
@@ -345,29 +355,32 @@ def _fit(points: np.ndarray, exponent: float) -> tuple[float, float, float]:
     return float(phi_j), err, float(slope)
 
 
+def _window_rungs(s: ProtocolSettings) -> int:
+    """Index k_fit of the highest fine rung inside the fit window: floor(spd * fit_decades)."""
+    return math.floor(s.steps_per_decade * s.fit_decades + 1e-9)
+
+
 def _rung_target(s: ProtocolSettings, pressure: float) -> float:
     """The next pressure to aim at from ``pressure`` (eps/d_l^3), for ``rungs``.
 
-    Rungs: floor * 10^(k / steps_per_decade), k = 0, 1, ..., inside the fit window
-    (the lowest ``fit_decades``); above it floor * 10^fit_decades * 10^(k / coarse),
-    coarse = ``coarse_steps_per_decade`` (or steps_per_decade when 0). The target is
-    the highest rung below ``pressure`` divided by sqrt(ratio) (so that a landing a
-    few per cent above a rung does not ask for a tiny step to it).
+    Fine rungs floor * 10^(k / steps_per_decade), k = 0, ..., k_top with k_top =
+    max(k_fit, 2) (:func:`_window_rungs`; at least three, the fit's minimum); above
+    them coarse rungs p_top * 10^(k / coarse), coarse = ``coarse_steps_per_decade``
+    (steps_per_decade when 0; below 1 the first coarse rung is p_top itself, so the
+    descent goes straight to p_top, ``max_dphi`` permitting). The target is the
+    highest rung below ``pressure`` divided by the square root of its rung ratio, so
+    that a landing somewhat above a rung counts as that rung (no tiny step to it).
     """
     floor = s.law_pressure_floor
     fine = s.steps_per_decade
     coarse = s.coarse_steps_per_decade or fine
-    top = floor * 10.0**s.fit_decades
+    top = floor * 10.0 ** (max(_window_rungs(s), 2) / fine)
     margin = 10.0 ** (0.5 / fine)  # half a fine rung, in log p
     if pressure > top * margin:
-        k = math.ceil(math.log10(pressure / (top * margin)) * coarse) - 1
-        return top * 10.0 ** (k / coarse)
+        k = math.ceil(math.log10(pressure / top) * coarse - 0.5) - 1
+        return top * 10.0 ** (max(k, 0) / coarse)
     k = math.ceil(math.log10(pressure / (floor * margin)) * fine) - 1
     return floor * 10.0 ** (max(k, 0) / fine)
-
-
-def _minimum_image(delta: np.ndarray, box: np.ndarray) -> np.ndarray:
-    return delta - box * np.rint(delta / box)
 
 
 def decompress_and_fit(
@@ -384,18 +397,15 @@ def decompress_and_fit(
     first step's slope (a barely jammed state unjams under a blind first step).
 
     With ``rungs`` the targets are the fixed rungs of :func:`_rung_target` (the last
-    step aims at the floor, fit points are those within half a rung of the window's
-    top), and the descent stops at the first state within half a rung of the floor.
-    With ``warm_start`` each trial starts from the secant prediction of the branch:
-    x_k + (dphi / dphi_k) (x_k - x_{k-1}) (minimum image), dphi the trial's step and
-    dphi_k the last one, instead of x_k.
+    step aims at the floor; the fit points are the states within half a rung of the
+    rungs k <= k_fit), and the descent stops at the first state within half a rung of
+    the floor.
     """
     s = driver.settings
     alpha = s.force_exponent
     ratio = 10.0 ** (-1.0 / s.steps_per_decade)
     points = [(state.phi, result.pressure)]
     current, current_result = state, result
-    previous = None
     floor = s.law_pressure_floor
     margin = 10.0 ** (0.5 / s.steps_per_decade)
     done = margin * floor if s.rungs else 1.1 * floor  # within 10 % of the floor is there
@@ -415,17 +425,9 @@ def decompress_and_fit(
             slope = y_now / 0.01  # first step: assume phi_J about 0.01 below
         dphi = min((y_now - y_target) / slope, s.max_dphi)
         hint = current_result.mean_contact_force * target / current_result.pressure
-        secant = None
-        if s.warm_start and previous is not None:
-            secant = _minimum_image(current.positions - previous.positions, current.box)
-            last_dphi = previous.phi - current.phi
         for _attempt in range(7):
             trial = current.copy()
             set_phi(trial, current.phi - dphi)
-            if secant is not None:
-                x = trial.positions + (dphi / last_dphi) * secant
-                x -= current.box * np.floor(x / current.box)
-                trial.positions = np.where(x >= current.box, x - current.box, x)
             trial_result = driver.minimise(trial, hint)
             # A jammed state that ran out of FIRE steps is kept (counted in the
             # reason): its pressure is far more precise than the fit needs (~1 %).
@@ -434,11 +436,14 @@ def decompress_and_fit(
             dphi *= 0.5
         else:
             break  # the branch ends above the floor; fit what we have
-        previous, current, current_result = current, trial, trial_result
+        current, current_result = trial, trial_result
         points.append((current.phi, current_result.pressure))
         driver.report("decompress", current, current_result)
     data = np.array(points)
-    window = floor * 10.0**s.fit_decades * (margin if s.rungs else 1.0001)
+    if s.rungs:  # the fine rungs k <= k_fit, each within half a rung of its pressure
+        window = floor * 10.0 ** (_window_rungs(s) / s.steps_per_decade) * margin
+    else:
+        window = floor * 10.0**s.fit_decades * 1.0001
     low = data[data[:, 1] <= window]
     if low.shape[0] < 3:
         low = data[-3:]
@@ -484,10 +489,14 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
             else:
                 prepared = state
                 set_phi(prepared, max(settings.quench_phi, state.phi))
-                # The scene's default dt: a larger dt_max from the stiffness hint
-                # measured slower here (FIRE restarts on the heavy quench overlaps).
+                # Its own dt_start (quench_dt_start) and looser force_tol: the state
+                # only starts the branch. Measured at N = 2000 (mono seed 1): 25.6e3
+                # force evaluations with the scene's dt_start 0.02, 16.5e3 with 0.03 or
+                # 0.045, 10.0e3 with 0.07 (the max_displacement cap keeps the heavy
+                # overlaps stable); force_tol 1e-3 instead of 1e-7 saves ~2e3 more.
                 prepared_result = driver.minimise(
-                    prepared, force_tol=settings.quench_force_tol or None)
+                    prepared, force_tol=settings.quench_force_tol or None,
+                    dt_start=settings.quench_dt_start or None)
                 if not driver.jammed(prepared_result):
                     raise _NotJammed(f"quench to phi={settings.quench_phi} did not jam")
             driver.report("prepared", prepared, prepared_result, force=True)
