@@ -248,6 +248,12 @@ def test_rung_ladder_ends_on_the_floor_and_fits_the_window_rungs(coarse):
         np.testing.assert_allclose(spacing, 1 / per_decade, rtol=1e-9)
     else:
         assert above.size == 1  # from 2.2e-3 straight to the window's top
+    # a narrower fit window follows the same ladder (the precision notch only fits less)
+    narrow, p = [], 2.2e-3
+    while p > floor * 10 ** (0.5 / s.steps_per_decade):
+        p = protocols._rung_target(s.with_(fit_decades=0.5), p)
+        narrow.append(p)
+    assert narrow == visited
     # a landing a few per cent above a rung is that rung: no tiny extra step to it
     assert protocols._rung_target(s, 1.05 * expected[1]) == pytest.approx(expected[2])
     assert protocols._rung_target(s, 1.05 * floor * 10 ** (1 / 3)) == pytest.approx(floor)

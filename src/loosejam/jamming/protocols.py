@@ -364,7 +364,8 @@ def _rung_target(s: ProtocolSettings, pressure: float) -> float:
     """The next pressure to aim at from ``pressure`` (eps/d_l^3), for ``rungs``.
 
     Fine rungs floor * 10^(k / steps_per_decade), k = 0, ..., k_top with k_top =
-    max(k_fit, 2) (:func:`_window_rungs`; at least three, the fit's minimum); above
+    max(k_fit, steps_per_decade) (:func:`_window_rungs`): at least one decade, so that
+    a narrower fit window follows the same path and only fits fewer points; above
     them coarse rungs p_top * 10^(k / coarse), coarse = ``coarse_steps_per_decade``
     (steps_per_decade when 0; below 1 the first coarse rung is p_top itself, so the
     descent goes straight to p_top, ``max_dphi`` permitting). The target is the
@@ -374,7 +375,7 @@ def _rung_target(s: ProtocolSettings, pressure: float) -> float:
     floor = s.law_pressure_floor
     fine = s.steps_per_decade
     coarse = s.coarse_steps_per_decade or fine
-    top = floor * 10.0 ** (max(_window_rungs(s), 2) / fine)
+    top = floor * 10.0 ** (max(_window_rungs(s), fine) / fine)
     margin = 10.0 ** (0.5 / fine)  # half a fine rung, in log p
     if pressure > top * margin:
         k = math.ceil(math.log10(pressure / top) * coarse - 0.5) - 1
@@ -407,8 +408,8 @@ def decompress_and_fit(
     points = [(state.phi, result.pressure)]
     current, current_result = state, result
     floor = s.law_pressure_floor
-    margin = 10.0 ** (0.5 / s.steps_per_decade)
-    done = margin * floor if s.rungs else 1.1 * floor  # within 10 % of the floor is there
+    # there: within half a rung of the floor (rungs), else within 10 % of it
+    done = 10.0 ** (0.5 / s.steps_per_decade) * floor if s.rungs else 1.1 * floor
     while current_result.pressure > done:
         if s.rungs:
             target = _rung_target(s, current_result.pressure)
@@ -439,16 +440,25 @@ def decompress_and_fit(
         current, current_result = trial, trial_result
         points.append((current.phi, current_result.pressure))
         driver.report("decompress", current, current_result)
-    data = np.array(points)
-    if s.rungs:  # the fine rungs k <= k_fit, each within half a rung of its pressure
+    phi_j, err, _ = _fit(fit_points(s, np.array(points)), alpha)
+    return Outcome(phi_j, err, current, current_result, trace=[tuple(p) for p in points])
+
+
+def fit_points(s: ProtocolSettings, data: np.ndarray) -> np.ndarray:
+    """The (phi, p) rows of a decompression trace ``data`` that the fit uses.
+
+    With ``rungs``: the states within half a fine rung of the rungs k <= k_fit (the
+    lowest ``fit_decades``); without: p <= floor * 10^fit_decades. At least the last
+    three points (a fit of a too narrow window falls back to them).
+    """
+    floor = s.law_pressure_floor
+    if s.rungs:
+        margin = 10.0 ** (0.5 / s.steps_per_decade)
         window = floor * 10.0 ** (_window_rungs(s) / s.steps_per_decade) * margin
     else:
         window = floor * 10.0**s.fit_decades * 1.0001
     low = data[data[:, 1] <= window]
-    if low.shape[0] < 3:
-        low = data[-3:]
-    phi_j, err, _ = _fit(low, alpha)
-    return Outcome(phi_j, err, current, current_result, trace=[tuple(p) for p in points])
+    return low if low.shape[0] >= 3 else data[-3:]
 
 
 def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
