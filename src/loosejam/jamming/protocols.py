@@ -13,8 +13,10 @@ below ``energy_tol`` (1e-16 eps), *jammed* when FIRE converges on forces
   its uncertainty half their distance. Expensive: its last minimisations sit at
   phi_J, where FIRE slows down critically.
 * ``extrapolate``: prepare a jammed state, then decompress in steps with a
-  minimisation each, aiming at pressures spaced ``steps_per_decade`` per decade down
-  to ``pressure_floor``, and fit p^(1/alpha) = a (phi - phi_J) (alpha = 3/2 for
+  minimisation each, aiming at fixed pressure rungs (``rungs``) spaced
+  ``steps_per_decade`` per decade over the lowest decade, down to and ending on
+  ``pressure_floor``, and ``coarse_steps_per_decade`` above it (those points only
+  carry the branch down), and fit p^(1/alpha) = a (phi - phi_J) (alpha = 3/2 for
   Hertz, 1 for harmonic; O'Hern 2003) on the points of the lowest ``fit_decades``.
   No minimisation sits at phi_J. Preparations (``preparation``):
   ``quench``: jump from the minimised start straight to ``quench_phi`` (above
@@ -54,7 +56,9 @@ class ProtocolSettings:
     in total (the budget; past it the packing is "not converged").
     Start: ``phi_start``. Compression (bisect, compress preparation): ``dphi_start``,
     ``bisect_tol``. Extrapolation: ``preparation``, ``quench_phi``,
-    ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``.
+    ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``, and the
+    cost levers of issue #17 (commented where they are defined): ``rungs``,
+    ``coarse_steps_per_decade``, ``quench_force_tol``, ``quench_dt_start``.
     Paper rule: ``strain_step`` (relative change of L_z per step), ``z_target``.
 
     Raises ValueError naming the field for an out-of-range value.
