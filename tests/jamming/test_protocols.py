@@ -279,3 +279,22 @@ def test_capped_minimisations_are_counted_and_reported(monkeypatch):
     default = _jam(1.0, 0.0, 1, 64)
     assert default.outcome.capped_minimisations == 0 and "max_steps" not in reasons
     assert jam_dataset(default).capped_minimisations.item() == 0
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_fit_agrees_with_a_bisection_on_its_own_branch(seed):
+    # The extrapolated phi_J against the branch itself: from the final state at the
+    # floor, a state 2e-5 above the fit is still jammed and one 5e-5 below it has
+    # unjammed (E/N < energy_tol). Measured at N = 64 (seeds 1, 2): the branch unjams
+    # between 2e-5 and 5e-6 below the fit (the fit of p^(2/3) over the lowest decade
+    # is that close to the branch's own bisection).
+    settings = ProtocolSettings(**FAST)
+    state = initial_state(composition(64, 1.0, 0.0), seed, settings.phi_start)
+    outcome, _ = run_protocol(settings, state, progress=None)
+    assert outcome.status == "ok" and outcome.capped_minimisations == 0
+    assert 0 < outcome.state.phi - outcome.phi_j < 1e-3
+    for offset, jammed in ((2e-5, True), (-5e-5, False)):
+        trial = outcome.state.copy()
+        protocols.set_phi(trial, outcome.phi_j + offset)
+        driver = protocols.Driver(settings, progress=None)
+        assert driver.jammed(driver.minimise(trial, decide=True)) is jammed, offset

@@ -105,8 +105,11 @@ class ProtocolSettings:
     # its state only starts the branch, far above the fit window.
     quench_force_tol: float = 1e-3
     # quench_dt_start: FIRE's first time step (t0) in the quench's minimisation (0: the
-    # scene's, 0.02; dt_max = 10 dt_start); unless the fire dict fixes dt_start.
-    quench_dt_start: float = 0.07
+    # scene's, 0.02; dt_max = 10 dt_start); unless the fire dict fixes dt_start. Off by
+    # default: 0.07 cut the quench's evaluations 2.5x (N = 2000) but its inertia
+    # orders small packings (N = 64 mono seed 10: Q6 = 0.43, phi_J = 0.673 against
+    # Q6 = 0.15, 0.633 with 0.02), and a partly ordered mono reference fakes a valley.
+    quench_dt_start: float = 0.0
 
     def __post_init__(self) -> None:
         if self.protocol not in PROTOCOLS:
@@ -503,11 +506,9 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
             else:
                 prepared = state
                 set_phi(prepared, max(settings.quench_phi, state.phi))
-                # Its own dt_start (quench_dt_start) and looser force_tol: the state
-                # only starts the branch. Measured at N = 2000 (mono seed 1): 25.6e3
-                # force evaluations with the scene's dt_start 0.02, 16.5e3 with 0.03 or
-                # 0.045, 10.0e3 with 0.07 (the max_displacement cap keeps the heavy
-                # overlaps stable); force_tol 1e-3 instead of 1e-7 saves ~2e3 more.
+                # A looser force_tol (quench_force_tol): the state only starts the
+                # branch (N = 2000 mono seed 1: 23.7e3 instead of 25.7e3 evaluations,
+                # phi_J unchanged to 1e-7). quench_dt_start: see ProtocolSettings.
                 prepared_result = driver.minimise(
                     prepared, force_tol=settings.quench_force_tol or None,
                     dt_start=settings.quench_dt_start or None)

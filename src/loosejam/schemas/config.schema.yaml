@@ -104,8 +104,16 @@ properties:
                        description: "bisect: stop when the bracket is narrower than this"}
           strain_step: {type: number, exclusiveMinimum: 0, default: 2.0e-4,
                         description: "paper: relative compression of L_z per step once jammed"}
-          max_steps: {type: integer, minimum: 1, default: 50000,
+          max_steps: {type: integer, minimum: 1, default: 100000,
                       description: FIRE iterations allowed per minimisation}
+          rungs: {type: boolean, default: true,
+                  description: "extrapolate: aim at fixed pressure rungs ending on the floor"}
+          coarse_steps_per_decade: {type: number, minimum: 0, default: 1.0,
+                                    description: "extrapolate: rungs per decade above the fit window"}
+          quench_force_tol: {type: number, minimum: 0, default: 1.0e-3,
+                             description: "extrapolate/quench: force_tol of the quench (0: force_tol)"}
+          quench_dt_start: {type: number, minimum: 0, default: 0.0,
+                            description: "extrapolate/quench: FIRE dt_start of the quench (0: 0.02)"}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
                                   description: Budget per packing; past it status is not converged}
       save_positions:
