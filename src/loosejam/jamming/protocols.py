@@ -93,6 +93,9 @@ class ProtocolSettings:
     # protocol before #17: rungs=False, coarse_steps_per_decade=0, quench_force_tol=0,
     # quench_dt_start=0, max_steps=50000 (1-2 of 14 minimisations at N = 5000 stopped
     # at that cap; the minimisations do converge, after a longer rearrangement).
+    # Measured (force evaluations, deterministic): N = 5000 mono seed 1, 261004 (1
+    # capped) -> 198364 (0 capped), phi_J +4.2e-5; N = 2000 mono seed 1 145917 ->
+    # 102854 (phi_J -9.9e-5), (0.9, 0.1) seed 1 183122 -> 80328 (phi_J -5.1e-4).
     # coarse_steps_per_decade: pressure rungs per decade above the fit window (0: the
     # same as steps_per_decade; < 1: straight at the window's top, max_dphi permitting);
     # points there only carry the branch to the window.
