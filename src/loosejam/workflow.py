@@ -148,7 +148,7 @@ def read_packing(file: str | Path) -> dict[str, Any] | None:
 PER_SEED = ("phi_j", "phi_j_err", "phi_final", "pressure", "energy", "z_all", "z_backbone",
             "n_backbone", "n_rattlers", "n_rattlers_small", "n_rattlers_large",
             "isostatic_excess", "max_overlap", "q6", "crystal_fraction", "force_evaluations",
-            "cpu_seconds", "n_small")
+            "cpu_seconds", "n_small", "capped_minimisations")
 
 
 def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Path) -> Path:

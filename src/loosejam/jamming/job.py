@@ -105,6 +105,7 @@ def jam_dataset(result: JamResult, save_positions: bool = False) -> xr.Dataset:
         "q6": obs.q6,
         "crystal_fraction": obs.crystal_fraction,
         "force_evaluations": result.force_evaluations,
+        "capped_minimisations": out.capped_minimisations,
         "cpu_seconds": result.cpu_seconds,
         "n_small": result.comp.n_small,
         "status": STATUS_FLAGS[out.status],
@@ -137,12 +138,13 @@ def summary_line(result: JamResult) -> str:
     """The one line a finished packing leaves: point, seed, N, status, phi_J, cost.
 
     ``[jam] Rr=0.8500 Xs=0.1000 seed=3 N=5000: ok phi_J=0.6412345 +- 1.2e-06
-    cpu=41.2s evals=1234567`` (phi_J dimensionless, CPU seconds of one thread, force
-    evaluations), then the reason for a status other than ok or for minimisations
+    cpu=41.2s evals=1234567 capped=0`` (phi_J dimensionless, CPU seconds of one thread,
+    force evaluations, minimisations stopped at max_steps), then the reason for a status other than ok or for minimisations
     that hit max_steps.
     """
     comp, out = result.comp, result.outcome
     line = (f"[jam] Rr={comp.size_ratio:.4f} Xs={comp.x_small:.4f} seed={result.seed} "
             f"N={comp.n_particles}: {out.status} phi_J={out.phi_j:.7f} +- {out.phi_j_err:.1e} "
-            f"cpu={result.cpu_seconds:.1f}s evals={result.force_evaluations}")
+            f"cpu={result.cpu_seconds:.1f}s evals={result.force_evaluations} "
+            f"capped={out.capped_minimisations}")
     return f"{line} ({out.reason})" if out.reason else line

@@ -13,8 +13,10 @@ below ``energy_tol`` (1e-16 eps), *jammed* when FIRE converges on forces
   its uncertainty half their distance. Expensive: its last minimisations sit at
   phi_J, where FIRE slows down critically.
 * ``extrapolate``: prepare a jammed state, then decompress in steps with a
-  minimisation each, aiming at pressures spaced ``steps_per_decade`` per decade down
-  to ``pressure_floor``, and fit p^(1/alpha) = a (phi - phi_J) (alpha = 3/2 for
+  minimisation each, aiming at fixed pressure rungs (``rungs``) spaced
+  ``steps_per_decade`` per decade over the lowest decade, down to and ending on
+  ``pressure_floor``, and ``coarse_steps_per_decade`` above it (those points only
+  carry the branch down), and fit p^(1/alpha) = a (phi - phi_J) (alpha = 3/2 for
   Hertz, 1 for harmonic; O'Hern 2003) on the points of the lowest ``fit_decades``.
   No minimisation sits at phi_J. Preparations (``preparation``):
   ``quench``: jump from the minimised start straight to ``quench_phi`` (above
@@ -70,7 +72,9 @@ class ProtocolSettings:
     ``adaptive_dt``, ``dt_factor``, ``fire`` (FIRE parameters).
     Start: ``phi_start``. Compression (bisect, compress preparation): ``dphi_start``,
     ``bisect_tol``. Extrapolation: ``preparation``, ``quench_phi``,
-    ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``.
+    ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``, and the
+    cost levers (commented where they are defined): ``rungs``,
+    ``coarse_steps_per_decade``, ``quench_force_tol``, ``quench_dt_start``.
     Paper rule: ``strain_step`` (relative change of L_z per step), ``paper_z_target``.
 
     Raises ValueError naming the field for an out-of-range value.
@@ -101,6 +105,32 @@ class ProtocolSettings:
     adaptive_dt: bool = _DEFAULTS["adaptive_dt"]
     dt_factor: float = _DEFAULTS["dt_factor"]
     fire: dict[str, Any] = field(default_factory=lambda: dict(_DEFAULTS["fire"]))
+
+    # Cost levers of the extrapolation (issue #17); see decompress_and_fit. Off by
+    # default, so that the default path stays the one every documented table measured.
+    # The candidate path rungs=True, coarse_steps_per_decade=1, quench_force_tol=1e-3,
+    # max_steps=100000 measured (force evaluations, deterministic): N = 5000 mono
+    # seed 1, 261004 (1 of 14 minimisations capped at 5e4) -> 198364 (0 capped),
+    # phi_J +4.2e-5; N = 2000 mono seed 1 145917 -> 102854 (phi_J -9.9e-5), (0.9, 0.1)
+    # seed 1 183122 -> 80328 (phi_J -5.1e-4). The capped minimisations do converge,
+    # after a longer rearrangement of the contacts that each decompression opens.
+    # coarse_steps_per_decade: pressure rungs per decade above the fit window (0: the
+    # same as steps_per_decade; < 1: straight at the window's top, max_dphi permitting);
+    # points there only carry the branch to the window.
+    coarse_steps_per_decade: float = _DEFAULTS["coarse_steps_per_decade"]
+    # rungs: aim every step at a fixed rung floor * 10^(k / steps_per_decade) (the last
+    # one the floor itself), and fit the rungs of the lowest fit_decades; without it the
+    # ladder is relative to the last pressure reached and may end with a tiny extra step.
+    rungs: bool = _DEFAULTS["rungs"]
+    # quench_force_tol: force tolerance of the quench's own minimisation (0: force_tol);
+    # its state only starts the branch, far above the fit window.
+    quench_force_tol: float = _DEFAULTS["quench_force_tol"]
+    # quench_dt_start: FIRE's first time step (t0) in the quench's minimisation (0: the
+    # scene's, 0.02; dt_max = 10 dt_start); unless the fire dict fixes dt_start. Off by
+    # default: 0.07 cut the quench's evaluations 2.5x (N = 2000) but its inertia
+    # orders small packings (N = 64 mono seed 10: Q6 = 0.43, phi_J = 0.673 against
+    # Q6 = 0.15, 0.633 with 0.02), and a partly ordered mono reference fakes a valley.
+    quench_dt_start: float = _DEFAULTS["quench_dt_start"]
 
     def __post_init__(self) -> None:
         check_protocol_settings(asdict(self))
@@ -183,6 +213,7 @@ class Outcome:
     status: str = "ok"
     reason: str = ""
     trace: list[tuple[float, float]] = field(default_factory=list)
+    capped_minimisations: int = 0
 
 
 class Driver:
@@ -196,6 +227,8 @@ class Driver:
         self.force_evaluations = 0
         self.minimisations = 0
         self.unconverged = 0
+        # minimisations that stopped at max_steps (the packing records it; issue #17)
+        self.capped_minimisations = 0
         self.label = label
         self._progress = progress_stream(progress)
         self._last_report = -math.inf
@@ -217,7 +250,8 @@ class Driver:
         return replace(self.scene, fire=fire)
 
     def minimise(
-        self, state: State, force_hint: float | None = None, decide: bool = False
+        self, state: State, force_hint: float | None = None, decide: bool = False,
+        force_tol: float | None = None, dt_start: float | None = None,
     ) -> MinimiseResult:
         """Minimise ``state`` in place; raise BudgetExceeded past the budget.
 
@@ -227,6 +261,11 @@ class Driver:
         in chunks of ``max_steps`` until it converges: an unjammed state near phi_J
         relaxes slowly, and stopping it early would call it jammed. Each further
         chunk takes its time step from the mean contact force of the previous one.
+        ``force_tol``: this minimisation's relative force tolerance (None: the
+        settings'). ``dt_start``: FIRE's first time step (t0) instead of the one from
+        the hint (ignored when the settings' fire dict fixes it). A minimisation that
+        stops at ``max_steps`` is counted in ``capped_minimisations`` (a ``decide``
+        chunk that is continued is not).
         """
         s = self.settings
         while True:
@@ -235,9 +274,13 @@ class Driver:
                 raise BudgetExceeded(
                     f"budget of {s.max_force_evaluations} force evaluations spent"
                 )
+            scene = self._scene_for(force_hint)
+            if dt_start is not None and "dt_start" not in s.fire:
+                scene = replace(scene, fire=replace(scene.fire, dt_start=dt_start))
             result = minimise(
-                state, self._scene_for(force_hint), max_steps=min(s.max_steps, left),
-                force_tol=s.force_tol, energy_tol=s.energy_tol,
+                state, scene, max_steps=min(s.max_steps, left),
+                force_tol=s.force_tol if force_tol is None else force_tol,
+                energy_tol=s.energy_tol,
             )
             self.force_evaluations += result.force_evaluations
             self.minimisations += 1
@@ -249,6 +292,8 @@ class Driver:
             # every chunk (the paper rule at N = 5000 stalled for an hour this way).
             if result.mean_contact_force > 0.0:
                 force_hint = result.mean_contact_force
+        if result.reason == "max_steps":
+            self.capped_minimisations += 1
         if not result.converged:
             self.unconverged += 1
             if self.force_evaluations >= s.max_force_evaluations:
@@ -341,6 +386,35 @@ def _fit(points: np.ndarray, exponent: float) -> tuple[float, float, float]:
     return float(phi_j), err, float(slope)
 
 
+def _window_rungs(s: ProtocolSettings) -> int:
+    """Index k_fit of the highest fine rung inside the fit window: floor(spd * fit_decades)."""
+    return math.floor(s.steps_per_decade * s.fit_decades + 1e-9)
+
+
+def _rung_target(s: ProtocolSettings, pressure: float) -> float:
+    """The next pressure to aim at from ``pressure`` (eps/d_l^3), for ``rungs``.
+
+    Fine rungs floor * 10^(k / steps_per_decade), k = 0, ..., k_top with k_top =
+    max(k_fit, steps_per_decade) (:func:`_window_rungs`): at least one decade, so that
+    a narrower fit window follows the same path and only fits fewer points; above
+    them coarse rungs p_top * 10^(k / coarse), coarse = ``coarse_steps_per_decade``
+    (steps_per_decade when 0; below 1 the first coarse rung is p_top itself, so the
+    descent goes straight to p_top, ``max_dphi`` permitting). The target is the
+    highest rung below ``pressure`` divided by the square root of its rung ratio, so
+    that a landing somewhat above a rung counts as that rung (no tiny step to it).
+    """
+    floor = s.law_pressure_floor
+    fine = s.steps_per_decade
+    coarse = s.coarse_steps_per_decade or fine
+    top = floor * 10.0 ** (max(_window_rungs(s), fine) / fine)
+    margin = 10.0 ** (0.5 / fine)  # half a fine rung, in log p
+    if pressure > top * margin:
+        k = math.ceil(math.log10(pressure / top) * coarse - 0.5) - 1
+        return top * 10.0 ** (max(k, 0) / coarse)
+    k = math.ceil(math.log10(pressure / (floor * margin)) * fine) - 1
+    return floor * 10.0 ** (max(k, 0) / fine)
+
+
 def decompress_and_fit(
     driver: Driver, state: State, result: MinimiseResult, slope_from=None
 ) -> Outcome:
@@ -353,6 +427,11 @@ def decompress_and_fit(
     with p <= floor * 10^fit_decades of the one branch followed. ``slope_from``: the
     (phi, p) points of the compression that prepared the state, used only for the
     first step's slope (a barely jammed state unjams under a blind first step).
+
+    With ``rungs`` the targets are the fixed rungs of :func:`_rung_target` (the last
+    step aims at the floor; the fit points are the states within half a rung of the
+    rungs k <= k_fit), and the descent stops at the first state within half a rung of
+    the floor.
     """
     s = driver.settings
     alpha = s.force_exponent
@@ -360,8 +439,13 @@ def decompress_and_fit(
     points = [(state.phi, result.pressure)]
     current, current_result = state, result
     floor = s.law_pressure_floor
-    while current_result.pressure > 1.1 * floor:  # within 10 % of the floor is there
-        target = max(current_result.pressure * ratio, floor * 0.999)
+    # there: within half a rung of the floor (rungs), else within 10 % of it
+    done = 10.0 ** (0.5 / s.steps_per_decade) * floor if s.rungs else 1.1 * floor
+    while current_result.pressure > done:
+        if s.rungs:
+            target = _rung_target(s, current_result.pressure)
+        else:
+            target = max(current_result.pressure * ratio, floor * 0.999)
         y_now, y_target = current_result.pressure ** (1 / alpha), target ** (1 / alpha)
         known = points if len(points) >= 2 else (slope_from or [])
         if len(known) >= 2:
@@ -374,7 +458,9 @@ def decompress_and_fit(
         dphi = min((y_now - y_target) / slope, s.max_dphi)
         hint = current_result.mean_contact_force * target / current_result.pressure
         for _attempt in range(7):
-            trial, trial_result = _trial(driver, current, current.phi - dphi, hint)
+            trial = current.copy()
+            set_phi(trial, current.phi - dphi)
+            trial_result = driver.minimise(trial, hint)
             # A jammed state that ran out of FIRE steps is kept (counted in the
             # reason): its pressure is far more precise than the fit needs (~1 %).
             if driver.jammed(trial_result):
@@ -385,12 +471,25 @@ def decompress_and_fit(
         current, current_result = trial, trial_result
         points.append((current.phi, current_result.pressure))
         driver.report("decompress", current, current_result)
-    data = np.array(points)
-    low = data[data[:, 1] <= floor * 10.0**s.fit_decades * 1.0001]
-    if low.shape[0] < 3:
-        low = data[-3:]
-    phi_j, err, _ = _fit(low, alpha)
+    phi_j, err, _ = _fit(fit_points(s, np.array(points)), alpha)
     return Outcome(phi_j, err, current, current_result, trace=[tuple(p) for p in points])
+
+
+def fit_points(s: ProtocolSettings, data: np.ndarray) -> np.ndarray:
+    """The (phi, p) rows of a decompression trace ``data`` that the fit uses.
+
+    With ``rungs``: the states within half a fine rung of the rungs k <= k_fit (the
+    lowest ``fit_decades``); without: p <= floor * 10^fit_decades. At least the last
+    three points (a fit of a too narrow window falls back to them).
+    """
+    floor = s.law_pressure_floor
+    if s.rungs:
+        margin = 10.0 ** (0.5 / s.steps_per_decade)
+        window = floor * 10.0 ** (_window_rungs(s) / s.steps_per_decade) * margin
+    else:
+        window = floor * 10.0**s.fit_decades * 1.0001
+    low = data[data[:, 1] <= window]
+    return low if low.shape[0] >= 3 else data[-3:]
 
 
 def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
@@ -433,9 +532,12 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
             else:
                 prepared = state
                 set_phi(prepared, max(settings.quench_phi, state.phi))
-                # The scene's default dt: a larger dt_max from the stiffness hint
-                # measured slower here (FIRE restarts on the heavy quench overlaps).
-                prepared_result = driver.minimise(prepared)
+                # A looser force_tol (quench_force_tol): the state only starts the
+                # branch (N = 2000 mono seed 1: 23.7e3 instead of 25.7e3 evaluations,
+                # phi_J unchanged to 1e-7). quench_dt_start: see ProtocolSettings.
+                prepared_result = driver.minimise(
+                    prepared, force_tol=settings.quench_force_tol or None,
+                    dt_start=settings.quench_dt_start or None)
                 if not driver.jammed(prepared_result):
                     raise _NotJammed(f"quench to phi={settings.quench_phi} did not jam")
             driver.report("prepared", prepared, prepared_result, force=True)
@@ -443,12 +545,15 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
         else:
             outcome = uniaxial_to_z(driver, state, start)
     except BudgetExceeded as exc:
-        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc)), driver
+        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc),
+                       capped_minimisations=driver.capped_minimisations), driver
     except _NotJammed as exc:
-        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc)), driver
+        return Outcome(math.nan, math.nan, state, None, "not converged", str(exc),
+                       capped_minimisations=driver.capped_minimisations), driver
     if not math.isfinite(outcome.phi_j):
         outcome.status, outcome.reason = "not converged", "fit failed (too few points)"
         outcome.phi_j = math.nan
+    outcome.capped_minimisations = driver.capped_minimisations
     if driver.unconverged:
         outcome.reason = (outcome.reason + "; " if outcome.reason else "") + (
             f"{driver.unconverged} of {driver.minimisations} minimisations hit max_steps"

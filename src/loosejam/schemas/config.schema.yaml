@@ -95,6 +95,14 @@ properties:
                        description: "Energy per particle (eps) below which a state is unjammed"}
           max_steps: {type: integer, minimum: 1, default: 50000,
                       description: FIRE iterations allowed per minimisation}
+          rungs: {type: boolean, default: false,
+                  description: "extrapolate: aim at fixed pressure rungs ending on the floor (cost lever, docs/jamming.md)"}
+          coarse_steps_per_decade: {type: number, minimum: 0, default: 0.0,
+                                    description: "extrapolate: rungs per decade above the fit window (0: steps_per_decade)"}
+          quench_force_tol: {type: number, minimum: 0, default: 0.0,
+                             description: "extrapolate/quench: force_tol of the quench (0: force_tol)"}
+          quench_dt_start: {type: number, minimum: 0, default: 0.0,
+                            description: "extrapolate/quench: FIRE dt_start of the quench (0: 0.02)"}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
                                   description: Budget per packing; past it status is not converged}
           skin: {type: number, exclusiveMinimum: 0, default: 0.3,
