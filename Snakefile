@@ -48,6 +48,14 @@ FIGURES = config["figures_dir"]
 # (normalised engine source, library versions, settings, point), so a packing is made
 # exactly when no file of its current key exists, with or without .snakemake metadata.
 PACKINGS = archive.current_packings(config)
+# Figure 2's panels (simulation.save_positions), each with the point simulated for
+# it, and the archived packings that keep positions.
+FIGURE2_PANELS = [
+    {"size_ratio": float(p["size_ratio"]), "x_small": float(p["x_small"]),
+     "packing": list(canonical_point(p["size_ratio"], p["x_small"], SIMULATION["n_particles"]))}
+    for p in SIMULATION["save_positions"]
+]
+FIGURE2_PACKINGS = [str(p.path) for p in PACKINGS.values() if p.save_positions]
 # The jam rule's `python` is the one running Snakemake (the environment with loosejam).
 os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable),
                                         os.environ.get("PATH", "")]))
@@ -129,19 +137,6 @@ rule theory:
         "scripts/theory.py"
 
 
-def figure2_panels():
-    """Figure 2's panels (config simulation.save_positions) and the point simulated."""
-    n = SIMULATION["n_particles"]
-    return [{"size_ratio": float(p["size_ratio"]), "x_small": float(p["x_small"]),
-             "packing": list(canonical_point(p["size_ratio"], p["x_small"], n))}
-            for p in SIMULATION["save_positions"]]
-
-
-def figure2_packings(wildcards):
-    """The jam outputs that keep positions (the packings of Figure 2's panels)."""
-    return [str(p.path) for p in PACKINGS.values() if p.save_positions]
-
-
 rule valley:
     input:
         f"{OUT}/phi_rcp.nc",
@@ -156,11 +151,11 @@ rule valley:
 
 rule pair_correlation:
     input:
-        packings=figure2_packings,
+        packings=FIGURE2_PACKINGS,
     output:
         f"{OUT}/pair_correlation.nc",
     params:
-        panels=figure2_panels(),
+        panels=FIGURE2_PANELS,
     log:
         f"{OUT}/logs/pair_correlation.log",
     threads: 1

@@ -139,8 +139,8 @@ def summary_line(result: JamResult) -> str:
 
     ``[jam] Rr=0.8500 Xs=0.1000 seed=3 N=5000: ok phi_J=0.6412345 +- 1.2e-06
     cpu=41.2s evals=1234567 capped=0`` (phi_J dimensionless, CPU seconds of one thread,
-    force evaluations, minimisations stopped at max_steps), then the reason for a status other than ok or for minimisations
-    that hit max_steps.
+    force evaluations, minimisations stopped at max_steps), then the reason for a
+    status other than ok or for minimisations that hit max_steps.
     """
     comp, out = result.comp, result.outcome
     line = (f"[jam] Rr={comp.size_ratio:.4f} Xs={comp.x_small:.4f} seed={result.seed} "
