@@ -6,6 +6,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -58,7 +59,7 @@ def test_cli_jam_is_the_workflow_job(tmp_path, capsys):
     assert main([*JAM, "--seed", "2", "--out", str(cli), "--set", "pressure_floor=1.0e-5"]) == 0
     line = capsys.readouterr().out.strip()
     assert re.fullmatch(r"\[jam\] Rr=1\.0000 Xs=0\.0000 seed=2 N=32: ok phi_J=0\.\d{7} "
-                        r"\+- \S+ cpu=\S+s evals=\d+", line), line
+                        r"\+- \S+ cpu=\S+s evals=\d+ capped=0", line), line
     config = validate_config({"simulation": {"n_particles": 32,
                                              "protocol_settings": {"pressure_floor": 1.0e-5}}})
     run_jam_job(1.0, 0.0, 2, config["simulation"], False, job, summary=())
@@ -141,3 +142,48 @@ def test_unreadable_packing_of_any_kind_is_removed(tmp_path, capsys, junk):
     file.write_bytes(junk)
     assert read_packing(file) is None and not file.exists()
     assert str(file) in capsys.readouterr().err
+
+
+def test_jam_of_a_distribution_stores_the_asked_sizes(tmp_path, capsys):
+    from loosejam.jamming import diameters_for
+
+    out = tmp_path / "lognormal.nc"
+    assert main(["jam", "--distribution", "lognormal", "--polydispersity", "0.1", "--seed", "3",
+                 "--n", "64", "--out", str(out), "--save-positions"]) == 0
+    assert capsys.readouterr().out.startswith("[jam] Rr=1.0000 Xs=0.0000 seed=3 N=64: ok")
+    expected = diameters_for(64, 3, distribution="lognormal", polydispersity=0.1)
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["size_distribution"] == "lognormal"
+        assert ds.attrs["polydispersity_asked"] == 0.1
+        # quantile placement: the stored diameters are the asked N-point set (up to the
+        # common scale that sets phi), whose s.d./mean is within 2 % of delta at N = 64
+        d = np.sort(ds.diameters.values)
+        assert d / d[-1] == pytest.approx(np.sort(expected) / expected.max(), rel=1e-12)
+        realised = float(ds.realised_polydispersity.values.item())
+        assert realised == pytest.approx(expected.std() / expected.mean(), rel=1e-12)
+        assert realised == pytest.approx(0.1, rel=0.02)
+
+
+def test_jam_of_a_discrete_mixture_places_the_fractions(tmp_path, capsys):
+    out = tmp_path / "mix.nc"
+    assert main(["jam", "--diameters", "1,0.9,0.8", "--fractions", "0.5,0.3,0.2", "--seed", "1",
+                 "--n", "50", "--out", str(out), "--save-positions"]) == 0
+    with xr.open_dataset(out) as ds:
+        d = ds.diameters.values / ds.diameters.values.max()  # phi sets the common scale
+        assert [int(np.isclose(d, v, rtol=1e-12).sum()) for v in (1.0, 0.9, 0.8)] == [25, 15, 10]
+        assert ds.attrs["mixture_fractions"] == "0.5,0.3,0.2"
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--distribution", "lognormal"], "--distribution and --polydispersity go together"),
+    (["--distribution", "gamma", "--polydispersity", "0.1", "--size-ratio", "0.9",
+      "--x-small", "0.1"], "give exactly one of"),
+    (["--diameters", "1,x", "--fractions", "0.5,0.5"], "--diameters '1,x': expected a comma"),
+    (["--size-ratio", "0.9"], "--size-ratio and --x-small go together"),
+    (["--distribution", "lognormal", "--polydispersity", "2"], "exceeds the supported"),
+])
+def test_bad_size_flags_are_one_line_errors(tmp_path, capsys, flags, message):
+    out = tmp_path / "x.nc"
+    assert main(["jam", *flags, "--seed", "1", "--n", "64", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and message in err and not out.exists()

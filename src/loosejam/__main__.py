@@ -5,6 +5,10 @@
                [--set KEY=VALUE ...]
       one packing, one netCDF file of its observables: the same job as the
       workflow's jam rule (loosejam.workflow.run_jam_job).
+  loosejam jam --distribution lognormal --polydispersity 0.1 --seed 1 --n 5000 --out x.nc
+  loosejam jam --diameters 1,0.9,0.8 --fractions 0.5,0.3,0.2 --seed 1 --n 5000 --out x.nc
+      a packing of any size distribution (diameters placed at the distribution's
+      quantiles, mean 1: loosejam.jamming.diameters_for), labelled R_r = 1, X_s = 0.
   loosejam warm
       compile (or load from the cache) the numba kernels.
   loosejam bench {dem,theory,jam} [ARGS ...]
@@ -38,14 +42,27 @@ _FLAGS = {
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser (flag names are a contract: scripts rely on them)."""
+    from .theory.distributions import FAMILIES
+
     fields = settings_schema()["properties"]
     parser = argparse.ArgumentParser(
         prog="loosejam", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     jam = sub.add_parser("jam", help="jam one (R_r, X_s, seed) packing",
                          description="Jam one (R_r, X_s, seed) packing into a netCDF file.")
-    jam.add_argument("--size-ratio", type=float, required=True, help="R_r = d_s/d_l in (0, 1]")
-    jam.add_argument("--x-small", type=float, required=True, help="X_s in [0, 1]")
+    jam.add_argument("--size-ratio", type=float, default=None,
+                     help="R_r = d_s/d_l in (0, 1] (binary packing)")
+    jam.add_argument("--x-small", type=float, default=None,
+                     help="X_s in [0, 1] (binary packing)")
+    jam.add_argument("--distribution", default=None,
+                     help=f"size distribution, one of {', '.join(FAMILIES)} "
+                     "(with --polydispersity; instead of --size-ratio/--x-small)")
+    jam.add_argument("--polydispersity", type=float, default=None,
+                     help="delta = s.d./mean of the diameters (with --distribution)")
+    jam.add_argument("--diameters", default=None,
+                     help="discrete mixture: comma list of diameters (with --fractions)")
+    jam.add_argument("--fractions", default=None,
+                     help="number fractions of --diameters, comma list summing to 1")
     jam.add_argument("--seed", type=int, required=True,
                      help="random seed, 0 <= seed <= 2147483647 (stored as int32)")
     jam.add_argument("--n", type=int, required=True, help="number of spheres N (>= 2)")
@@ -105,6 +122,53 @@ def jam_config(args: argparse.Namespace) -> dict:
     })
 
 
+def _floats(flag: str, text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",")]
+    except ValueError:
+        raise ValueError(f"{flag} {text!r}: expected a comma list of numbers") from None
+
+
+def jam_sizes(args: argparse.Namespace):
+    """The diameters asked for by --distribution/--polydispersity or --diameters/--fractions.
+
+    Returns (diameters or None, attrs naming the distribution). A packing of sizes is
+    labelled R_r = 1, X_s = 0 (``args`` is updated); a binary one needs --size-ratio
+    and --x-small. Raises ValueError naming the flags for a mixed or incomplete
+    specification or a size set the engine does not support
+    (``loosejam.jamming.diameters_for``).
+    """
+    continuous = args.distribution is not None or args.polydispersity is not None
+    discrete = args.diameters is not None or args.fractions is not None
+    binary = args.size_ratio is not None or args.x_small is not None
+    if continuous + discrete + binary != 1:
+        raise ValueError("give exactly one of --size-ratio/--x-small, "
+                         "--distribution/--polydispersity or --diameters/--fractions")
+    if binary:
+        if args.size_ratio is None or args.x_small is None:
+            raise ValueError("--size-ratio and --x-small go together")
+        return None, {}
+    from .jamming import diameters_for
+
+    if continuous:
+        if args.distribution is None or args.polydispersity is None:
+            raise ValueError("--distribution and --polydispersity go together")
+        d = diameters_for(args.n, args.seed, distribution=args.distribution,
+                          polydispersity=args.polydispersity)
+        attrs = {"size_distribution": args.distribution,
+                 "polydispersity_asked": float(args.polydispersity)}
+    else:
+        if args.diameters is None or args.fractions is None:
+            raise ValueError("--diameters and --fractions go together")
+        sizes = _floats("--diameters", args.diameters)
+        fractions = _floats("--fractions", args.fractions)
+        d = diameters_for(args.n, args.seed, diameters=sizes, fractions=fractions)
+        attrs = {"size_distribution": "discrete", "mixture_diameters": args.diameters,
+                 "mixture_fractions": args.fractions}
+    args.size_ratio, args.x_small = 1.0, 0.0
+    return d, attrs
+
+
 def _flag_message(exc: ConfigError) -> str:
     for prefix, flag in _FLAGS.items():
         if exc.key == prefix or exc.key.startswith(prefix + "."):
@@ -134,6 +198,7 @@ def main(argv: list[str] | None = None) -> int:
     from .workflow import run_jam_job
 
     try:
+        diameters, attrs = jam_sizes(args)
         config = jam_config(args)
         composition(args.n, args.size_ratio, args.x_small)
     except ConfigError as exc:
@@ -143,7 +208,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"loosejam jam: error: {exc}", file=sys.stderr)
         return 2
     run_jam_job(args.size_ratio, args.x_small, args.seed, config["simulation"],
-                args.save_positions, args.out)
+                args.save_positions, args.out, attrs=attrs, diameters=diameters)
     return 0
 
 

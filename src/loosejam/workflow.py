@@ -89,7 +89,7 @@ def wants_positions(config: Mapping[str, Any], size_ratio: float, x_small: float
 def run_jam_job(
     size_ratio: float, x_small: float, seed: int, simulation: Mapping[str, Any],
     save_positions: bool, path: str | Path, summary=None,
-    attrs: Mapping[str, str] | None = None,
+    attrs: Mapping[str, str] | None = None, diameters=None,
 ) -> Path:
     """One packing, written atomically to ``path``: the CLI's ``jam`` and the jam rule.
 
@@ -101,12 +101,14 @@ def run_jam_job(
 
     A packing that does not converge is written with its status; only an exception in
     the code itself (a bug) makes the job fail. ``attrs``: extra global attributes
-    (the archive key, ``loosejam.archive``).
+    (the archive key, ``loosejam.archive``). ``diameters`` (N,): sizes of any
+    distribution (``jamming.diameters_for``) instead of the binary (R_r, X_s).
     """
     from .jamming import ProtocolSettings, jam_dataset, jam_packing, summary_line
 
     settings = ProtocolSettings.from_mapping(settings_values(simulation))
-    result = jam_packing(size_ratio, x_small, seed, simulation["n_particles"], settings)
+    result = jam_packing(size_ratio, x_small, seed, simulation["n_particles"], settings,
+                         diameters=diameters)
     ds = jam_dataset(result, save_positions=save_positions)
     ds.attrs.update(provenance_attrs("loosejam: one jammed packing"))
     ds.attrs.update(attrs or {})
