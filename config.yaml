@@ -13,7 +13,7 @@ grid:
 simulation:
   n_particles: 5000      # N spheres per packing
   law: hertz             # hertz (the paper's) or harmonic
-  protocol: extrapolate  # extrapolate (default), bisect (O'Hern reference), paper (Z = 6 rule)
+  protocol: extrapolate  # extrapolate (default), bisect (O'Hern), paper_z6, paper_md_z6, paper_md_knee
   protocol_settings:     # precision knobs; see the README's "Jamming protocols"
     preparation: quench
     quench_phi: 0.68

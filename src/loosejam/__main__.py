@@ -54,7 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
     jam.add_argument("--n", type=int, required=True, help="number of spheres N (>= 2)")
     jam.add_argument("--out", type=Path, required=True, help="output netCDF file")
     jam.add_argument("--protocol", default="extrapolate",
-                     help="extrapolate (default), bisect or paper")
+                     help="extrapolate (default), bisect, paper_z6, paper_md_z6 or paper_md_knee")
     jam.add_argument("--law", default="hertz", help="hertz (default) or harmonic")
     jam.add_argument("--save-positions", action="store_true",
                      help="also store final positions, diameters and box")

@@ -130,7 +130,7 @@ def test_paper_rule_stops_within_the_strain_step_where_z_reaches_six():
     # between the last two states, and the final state has Z (rattlers included)
     # >= 6. No sign against the default is asserted: measured at N = 500-5000 the
     # rule lies 5-8e-3 below it (README), at N = 64 the sign varies by seed.
-    settings = {"protocol": "paper", "strain_step": 2e-4}
+    settings = {"protocol": "paper_z6", "strain_step": 2e-4}
     paper = _jam(1 / 1.4, 0.5, 7, 64, **settings)
     outcome = paper.outcome
     assert outcome.status == "ok"

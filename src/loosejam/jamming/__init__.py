@@ -1,7 +1,8 @@
 """Jamming protocols: phi_J, Z, rattlers and order of one (R_r, X_s, seed) packing.
 
 ``packing`` (composition, rounding, random start), ``protocols`` (bisect,
-extrapolate, paper), ``job`` (one job -> one dataset). Uses ``analysis`` and ``dem``.
+extrapolate, paper_z6, paper_md_*), ``dynamic`` (the damped uniaxial compression of
+paper_md_*), ``job`` (one job -> one dataset). Uses ``analysis`` and ``dem``.
 """
 
 from .job import STATUS_FLAGS, JamResult, jam_dataset, jam_packing

@@ -8,7 +8,7 @@ Studies (each prints one line per packing and name=value summary lines):
   decompression step per decade (a change of the path, reported separately); prints
   the largest per-sample change of phi_J over the precision knobs,
   ``max_abs_change=<value>`` last.
-* ``compare``: ``bisect``, ``extrapolate`` with each preparation, and ``paper`` from
+* ``compare``: ``bisect``, ``extrapolate`` with each preparation, and ``paper_z6`` from
   the same starts (``--protocols`` picks some); means, scatter, per-sample offsets to
   bisect (or to the default when bisect is not run), force evaluations, CPU seconds;
   with mono among the points, ``delta`` lines per other point and protocol: Delta =
@@ -58,10 +58,10 @@ PROTOCOL_VARIANTS = {
     "bisect": {"protocol": "bisect"},
     "extrapolate/quench": {"protocol": "extrapolate", "preparation": "quench"},
     "extrapolate/compress": {"protocol": "extrapolate", "preparation": "compress"},
-    "paper": {"protocol": "paper"},
+    "paper_z6": {"protocol": "paper_z6"},
 }
 # most expensive first (measured, README table), so that a --jobs pool drains evenly
-COST_ORDER = ("bisect", "paper", "extrapolate/compress", "extrapolate/quench")
+COST_ORDER = ("bisect", "paper_z6", "extrapolate/compress", "extrapolate/quench")
 
 
 def _points(text: str) -> list[tuple[float, float]]:

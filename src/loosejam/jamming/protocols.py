@@ -20,10 +20,15 @@ below ``energy_tol`` (1e-16 eps), *jammed* when FIRE converges on forces
   ``quench``: jump from the minimised start straight to ``quench_phi`` (above
   jamming) and minimise; ``compress``: the bisection's own step compression up to
   its first jammed state.
-* ``paper``: the paper's rule as written: uniaxial compression along z in strain
-  steps with a minimisation each, until Z over all particles (rattlers included)
-  reaches ``z_target`` = 6; phi is interpolated linearly in Z between the last two
-  steps. It is offered to measure its bias, not as a definition of phi_J.
+* ``paper_z6`` (formerly ``paper``): the paper's rule, quasi-static: uniaxial
+  compression along z in strain steps with a minimisation each, until Z over all
+  particles (rattlers included) reaches ``z_target`` = 6; phi is interpolated
+  linearly in Z between the last two steps. It is offered to measure its bias, not
+  as a definition of phi_J.
+* ``paper_md_z6`` and ``paper_md_knee``: the paper's rule as a DEM runs it, a damped
+  uniaxial compression at a constant strain rate (:mod:`loosejam.jamming.dynamic`),
+  stopped where the relaxed Z reaches 6, or at the knee of Z(phi). One compression
+  gives both values.
 
 Units: packing fractions dimensionless; pressure in eps/d_l^3; energies in eps.
 """
@@ -41,7 +46,9 @@ import numpy as np
 from ..dem import MinimiseResult, Scene, State, contacts, minimise
 from .packing import set_phi
 
-PROTOCOLS = ("extrapolate", "bisect", "paper")
+PROTOCOLS = ("extrapolate", "bisect", "paper_z6", "paper_md_z6", "paper_md_knee")
+#: the damped-dynamics protocols (one compression gives both stopping values).
+MD_PROTOCOLS = ("paper_md_z6", "paper_md_knee")
 PREPARATIONS = ("quench", "compress")
 
 
@@ -55,7 +62,13 @@ class ProtocolSettings:
     Start: ``phi_start``. Compression (bisect, compress preparation): ``dphi_start``,
     ``bisect_tol``. Extrapolation: ``preparation``, ``quench_phi``,
     ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``.
-    Paper rule: ``strain_step`` (relative change of L_z per step), ``z_target``.
+    Paper rule: ``strain_step`` (relative change of L_z per step), ``z_target``,
+    ``paper_z6_count`` ("any" overlap or "above_h_min", see :func:`uniaxial_to_z`).
+    Damped compression (paper_md_*; see :func:`loosejam.jamming.dynamic.compress`):
+    ``md_strain_rate`` (1/t0), ``md_dt`` (t0), ``md_gamma`` (m/t0),
+    ``md_chunk_strain``, ``md_sample_dphi``, ``md_probe_z``, ``md_probe_every``,
+    ``md_relax_force_tol``, ``md_relax_max_steps``, ``md_h_min``, ``md_knee_fraction``,
+    ``md_phi_max``.
 
     Raises ValueError naming the field for an out-of-range value.
     """
@@ -81,6 +94,20 @@ class ProtocolSettings:
     # paper rule
     strain_step: float = 2e-4
     z_target: float = 6.0
+    paper_z6_count: str = "any"
+    # damped uniaxial compression (paper_md_z6, paper_md_knee)
+    md_strain_rate: float = 1e-5
+    md_dt: float = 0.2
+    md_gamma: float = 0.5
+    md_chunk_strain: float = 1e-4
+    md_sample_dphi: float = 2.5e-4
+    md_probe_z: float = 5.0
+    md_probe_every: int = 8
+    md_relax_force_tol: float = 1e-3
+    md_relax_max_steps: int = 20_000
+    md_h_min: float = 1e-5
+    md_knee_fraction: float = 0.1
+    md_phi_max: float = 0.75
     # FIRE time step scaled to the contact stiffness (see Driver.minimise)
     adaptive_dt: bool = True
     dt_factor: float = 0.025
@@ -91,6 +118,9 @@ class ProtocolSettings:
             raise ValueError(f"protocol={self.protocol!r}: must be one of {PROTOCOLS}")
         if self.preparation not in PREPARATIONS:
             raise ValueError(f"preparation={self.preparation!r}: must be one of {PREPARATIONS}")
+        if self.paper_z6_count not in ("any", "above_h_min"):
+            raise ValueError(f"paper_z6_count={self.paper_z6_count!r}: must be 'any' or "
+                             "'above_h_min'")
         if self.law not in ("hertz", "harmonic"):
             raise ValueError(f"law={self.law!r}: must be 'hertz' or 'harmonic'")
         for name in ("phi_start", "quench_phi"):
@@ -99,11 +129,19 @@ class ProtocolSettings:
                 raise ValueError(f"{name}={value!r}: must lie in (0, 1)")
         for name in ("force_tol", "dphi_start", "bisect_tol", "pressure_floor",
                      "fit_decades", "max_dphi", "strain_step", "z_target", "skin",
-                     "dt_factor"):
+                     "dt_factor", "md_strain_rate", "md_dt", "md_chunk_strain",
+                     "md_sample_dphi", "md_probe_z", "md_relax_force_tol", "md_h_min"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name}={value!r}: must be a finite number > 0")
-        for name in ("max_steps", "max_force_evaluations", "steps_per_decade"):
+        if not (0.0 <= self.md_gamma < math.inf):
+            raise ValueError(f"md_gamma={self.md_gamma!r}: must be a finite number >= 0")
+        if not (0.0 < self.md_knee_fraction < 1.0):
+            raise ValueError(f"md_knee_fraction={self.md_knee_fraction!r}: must lie in (0, 1)")
+        if not (0.0 < self.md_phi_max < 1.0):
+            raise ValueError(f"md_phi_max={self.md_phi_max!r}: must lie in (0, 1)")
+        for name in ("max_steps", "max_force_evaluations", "steps_per_decade",
+                     "md_relax_max_steps", "md_probe_every"):
             value = getattr(self, name)
             if int(value) != value or value < 1:
                 raise ValueError(f"{name}={value!r}: must be an integer >= 1")
@@ -411,8 +449,12 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
                     raise _NotJammed(f"quench to phi={settings.quench_phi} did not jam")
             driver.report("prepared", prepared, prepared_result, force=True)
             outcome = decompress_and_fit(driver, prepared, prepared_result, slope_from=branch)
-        else:
+        elif settings.protocol == "paper_z6":
             outcome = uniaxial_to_z(driver, state, start)
+        else:
+            from .dynamic import md_outcomes
+
+            outcome = md_outcomes(driver, state)[settings.protocol]
     except BudgetExceeded as exc:
         return Outcome(math.nan, math.nan, state, None, "not converged", str(exc)), driver
     except _NotJammed as exc:
@@ -441,27 +483,62 @@ def _jammed_from_start(driver: Driver, state: State, start: MinimiseResult) -> O
     return Outcome(0.5 * (low + high), 0.5 * (high - low), jammed_state, jammed)
 
 
-def z_all_particles(state: State) -> float:
-    """Mean contacts per particle over all particles (rattlers included), 2 N_c / N."""
-    i, _ = contacts(state.positions, state.diameters, state.box)
-    return 2.0 * i.size / state.n
+def z_all_particles(state: State, h_min: float = 0.0) -> float:
+    """Mean contacts per particle over all particles (rattlers included), 2 N_c / N.
+
+    A contact is a pair with h = 1 - r/sigma_ij > ``h_min`` (0: any overlap).
+    """
+    if h_min <= 0.0:
+        i, _ = contacts(state.positions, state.diameters, state.box)
+        return 2.0 * i.size / state.n
+    from .dynamic import overlaps
+
+    _, _, h = overlaps(state)
+    return 2.0 * float(np.count_nonzero(h > h_min)) / state.n
+
+
+def _crossing(rows: list[tuple[float, float, float]], column: int, target: float):
+    """(phi, half step) where column ``column`` of the trace first reaches ``target``."""
+    for k in range(1, len(rows)):
+        z_prev, z_now = rows[k - 1][column], rows[k][column]
+        if z_now >= target:
+            phi_prev, phi_now = rows[k - 1][0], rows[k][0]
+            frac = (target - z_prev) / (z_now - z_prev) if z_now > z_prev else 1.0
+            return phi_prev + frac * (phi_now - phi_prev), 0.5 * (phi_now - phi_prev), k
+    return math.nan, math.nan, -1
 
 
 def uniaxial_to_z(driver: Driver, state: State, start: MinimiseResult) -> Outcome:
-    """The paper's rule: compress L_z in strain steps until Z (all particles) >= z_target."""
+    """The paper's rule: compress L_z in strain steps until Z (all particles) >= z_target.
+
+    Both counts are followed, any overlap and h > h_min with h_min the overlap of one
+    pair holding the energy ``energy_tol`` (:func:`loosejam.jamming.dynamic.
+    contact_threshold`; the scale the minimiser's unjammed tolerance leaves); the
+    compression goes on until both reached z_target. ``paper_z6_count`` picks the one
+    that gives phi ("any" or "above_h_min"); ``trace`` holds (phi, Z any, Z above
+    h_min, pressure) per step, so one run measures the residual-overlap artefact.
+    The Outcome's state and result are those of the step where the chosen count crossed.
+    """
+    from .dynamic import contact_threshold
+
     s = driver.settings
-    z_prev, phi_prev = z_all_particles(state), state.phi
+    h_min = contact_threshold(s.energy_tol, s.law)
+    column = 1 if s.paper_z6_count == "any" else 2
+    rows = [(state.phi, z_all_particles(state), z_all_particles(state, h_min), start.pressure)]
     result = start
+    chosen = None
     while True:
         box = state.box.copy()
         # Coarse steps while unjammed (Z ~ 0 there), quasi-static ones once jammed.
         box[2] *= 1.0 - s.strain_step * (1.0 if driver.jammed(result) else 10.0)
         state.set_box(box)
         result = driver.minimise(state, decide=True)  # quasi-static: fully relaxed
-        z_now = z_all_particles(state)
+        rows.append((state.phi, z_all_particles(state), z_all_particles(state, h_min),
+                     result.pressure))
         driver.report("uniaxial", state, result)
-        if z_now >= s.z_target:
-            frac = (s.z_target - z_prev) / (z_now - z_prev) if z_now > z_prev else 1.0
-            phi = phi_prev + frac * (state.phi - phi_prev)
-            return Outcome(phi, 0.5 * (state.phi - phi_prev), state, result)
-        z_prev, phi_prev = z_now, state.phi
+        if chosen is None and rows[-1][column] >= s.z_target:
+            chosen = state.copy(), result
+        if rows[-1][1] >= s.z_target and rows[-1][2] >= s.z_target:
+            break
+    phi, err, _ = _crossing(rows, column, s.z_target)
+    return Outcome(phi, err, chosen[0], chosen[1], trace=rows)

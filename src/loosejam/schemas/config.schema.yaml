@@ -70,9 +70,12 @@ properties:
         enum: [hertz, harmonic]
         default: hertz
       protocol:
-        description: extrapolate (default), bisect (O'Hern reference) or paper (Z = 6 rule).
+        description: >
+          extrapolate (default), bisect (O'Hern reference), paper_z6 (the Z = 6 rule,
+          minimised steps), paper_md_z6 / paper_md_knee (the Z = 6 rule and the knee of
+          Z(phi) in a damped uniaxial compression at constant strain rate).
         type: string
-        enum: [extrapolate, bisect, paper]
+        enum: [extrapolate, bisect, paper_z6, paper_md_z6, paper_md_knee]
         default: extrapolate
       protocol_settings:
         description: Precision and preparation knobs of the protocol (defaults as in the package).
@@ -103,7 +106,38 @@ properties:
           bisect_tol: {type: number, exclusiveMinimum: 0, default: 2.0e-5,
                        description: "bisect: stop when the bracket is narrower than this"}
           strain_step: {type: number, exclusiveMinimum: 0, default: 2.0e-4,
-                        description: "paper: relative compression of L_z per step once jammed"}
+                        description: "paper_z6: relative compression of L_z per step once jammed"}
+          paper_z6_count: {type: string, enum: [any, above_h_min], default: any,
+                           description: "paper_z6: contacts are pairs with any overlap, or with
+                             h above the overlap one pair holding energy_tol leaves"}
+          md_strain_rate: {type: number, exclusiveMinimum: 0, default: 1.0e-5,
+                           description: "paper_md_*: strain rate of L_z (1/t0)"}
+          md_dt: {type: number, exclusiveMinimum: 0, default: 0.2,
+                  description: "paper_md_*: velocity-Verlet time step (t0)"}
+          md_gamma: {type: number, minimum: 0, default: 0.5,
+                     description: "paper_md_*: viscous damping coefficient (m/t0)"}
+          md_chunk_strain: {type: number, exclusiveMinimum: 0, default: 1.0e-4,
+                            description: "paper_md_*: largest affine strain of one box update"}
+          md_sample_dphi: {type: number, exclusiveMinimum: 0, default: 2.5e-4,
+                           description: "paper_md_*: spacing in phi of the Z samples"}
+          md_probe_z: {type: number, exclusiveMinimum: 0, default: 5.0,
+                       description: "paper_md_*: naive Z from which relaxed probes start"}
+          md_probe_every: {type: integer, minimum: 1, default: 8,
+                           description: "paper_md_*: samples between probes below jamming"}
+          md_relax_force_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-3,
+                               description: "paper_md_*: a probe is balanced at max force <
+                                 this x mean contact force"}
+          md_relax_max_steps: {type: integer, minimum: 1, default: 20000,
+                               description: "paper_md_*: FIRE iterations allowed per probe"}
+          md_h_min: {type: number, exclusiveMinimum: 0, default: 1.0e-5,
+                     description: "paper_md_*: a probe's contact is a pair with h = 1 -
+                       r/sigma_ij above this"}
+          md_knee_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+                             default: 0.1,
+                             description: "paper_md_knee: the knee is where dZ/dphi falls
+                               below this fraction of its peak"}
+          md_phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.75,
+                       description: "paper_md_*: the compression gives up here"}
           max_steps: {type: integer, minimum: 1, default: 50000,
                       description: FIRE iterations allowed per minimisation}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
@@ -225,7 +259,8 @@ properties:
           properties:
             name: {type: string, pattern: "^[A-Za-z0-9_-]+$",
                    description: "Label of the method (a file-name-safe word)"}
-            protocol: {type: string, enum: [extrapolate, bisect, paper]}
+            protocol: {type: string, enum: [extrapolate, bisect, paper_z6, paper_md_z6,
+                                            paper_md_knee]}
             knob: {type: string, description: "The ProtocolSettings field varied"}
             levels: {type: array, minItems: 2, items: {type: number},
                      description: "Values of the knob, loosest first; the last is the reference"}
@@ -266,3 +301,59 @@ properties:
         minItems: 2
         items: {type: integer, minimum: 3}
         default: [11, 21, 41, 81, 161, 321]
+  robustness:
+    description: >
+      The robustness study (snakemake --cores 2 robustness, not part of all): Delta of
+      a few near-mono points under each protocol, from the same seeds, at the paper's
+      N, so that the verdict does not depend on the protocol or on luck. One file per
+      packing (results/robustness/<protocol>/...): an interrupted run resumes.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_particles:
+        description: Number of spheres N per packing (the paper's 5000).
+        type: integer
+        minimum: 2
+        default: 5000
+      points:
+        description: >
+          Compositions, the mono reference first (R_r = 1 or X_s = 0); Delta of every
+          other point is relative to it under the same protocol.
+        type: array
+        minItems: 2
+        items:
+          type: object
+          additionalProperties: false
+          required: [size_ratio, x_small]
+          properties:
+            size_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
+            x_small: {type: number, minimum: 0, maximum: 1}
+        default:
+          - {size_ratio: 1.0, x_small: 0.0}
+          - {size_ratio: 0.9, x_small: 0.1}
+          - {size_ratio: 0.95, x_small: 0.02}
+          - {size_ratio: 0.85, x_small: 0.05}
+      seeds:
+        description: Seeds of the random starts (the same seeds at every point).
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+      protocols:
+        description: >
+          Protocols compared (labels of loosejam.jamming.PROTOCOLS). paper_md_z6 and
+          paper_md_knee come from one damped compression per packing.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [extrapolate, bisect, paper_z6, paper_md_z6,
+                                     paper_md_knee]}
+        default: [extrapolate, paper_z6, paper_md_z6, paper_md_knee]
+      protocol_settings:
+        description: >
+          ProtocolSettings fields for every protocol of the study, over the
+          simulation's protocol_settings (e.g. md_strain_rate for a faster CI run).
+        type: object
+        default: {}
