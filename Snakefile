@@ -254,3 +254,9 @@ rule accuracy_figure:
     threads: 1
     script:
         "scripts/accuracy_figure.py"
+
+
+# --------------------------------------------------------------------------------------
+# 7. The robustness study: snakemake --cores 2 robustness (rules/robustness.smk).
+# --------------------------------------------------------------------------------------
+include: "rules/robustness.smk"

@@ -16,7 +16,7 @@ def workflow_copy(target: Path) -> Path:
     target.mkdir(parents=True, exist_ok=True)
     for name in ("Snakefile", "config.yaml"):
         shutil.copy(ROOT / name, target / name)
-    for folder in ("scripts", "envs", "profiles", "report"):
+    for folder in ("scripts", "envs", "profiles", "report", "rules"):
         if (ROOT / folder).exists():
             shutil.copytree(ROOT / folder, target / folder, dirs_exist_ok=True)
     (target / "tests").mkdir(exist_ok=True)

@@ -100,6 +100,13 @@ VARIABLES: dict[str, dict[str, str]] = {
     "level": {"long_name": "precision level of the method's knob, loosest first", "units": "1"},
     "n_particles": {"long_name": "number of spheres N per packing", "units": "1"},
     "point": {"long_name": "composition index (0 = mono packing)", "units": "1"},
+    # the robustness study (results/robustness.nc; loosejam.analysis.robustness)
+    "protocol": {"long_name": "jamming protocol (loosejam.jamming.PROTOCOLS label)",
+                 "units": "1"},
+    "size_ratio": {"long_name": "size ratio R_r = d_s/d_l of the point", "units": "1"},
+    "x_small": {"long_name": "mole fraction X_s of small spheres of the point", "units": "1"},
+    "paper_depth_sigma": {"long_name": "standard errors between the paper's Delta = -1.7e-3 "
+                          "and the measured Delta, (Delta + 1.7e-3)/SE", "units": "1"},
     "point_size_ratio": {"long_name": "size ratio R_r of the point", "units": "1"},
     "point_x_small": {"long_name": "mole fraction X_s of the point", "units": "1"},
     "knob": {"long_name": "protocol setting varied by the method", "units": "1"},

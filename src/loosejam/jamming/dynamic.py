@@ -282,7 +282,7 @@ def compress(state: State, *, law: str = "hertz", skin: float = 0.3, rate: float
              relax_max_steps: int = 200_000, h_min: float | None = None,
              z_target: float = 6.0, knee_fraction: float = 0.1, phi_max: float = 0.75,
              extra_samples: int = 4, max_force_evaluations: int = 50_000_000,
-             relaxer=None, progress=None) -> CompressionTrace:
+             relaxer=None, naive_only: bool = False, progress=None) -> CompressionTrace:
     """Compress ``state`` (in place) uniaxially along z at constant strain ``rate``.
 
     Damped velocity Verlet (``dt`` in t0, viscous damping ``gamma`` in m/t0, the
@@ -302,6 +302,11 @@ def compress(state: State, *, law: str = "hertz", skin: float = 0.3, rate: float
     ``relaxer(state) -> Relaxation`` that relaxes a probe in place at fixed box; None
     uses :func:`relax` (damped dynamics, whose last overlaps decay only as a power law
     of time under Hertz: dh/dt ~ -h^(3/2)/gamma; :func:`fire_relaxer` is the fast one).
+    A probe counts as jammed when its Z reaches z_target / 2 (a jammed network has
+    Z ~ 6 less the rattlers; an unjammed probe, even one capped before E/N fell below
+    energy_tol, has almost no pairs above h_min). ``naive_only``: no probes at all; the
+    compression stops once the naive curve's two stops are found (the unconverged
+    settings of the issue).
     Raises ValueError for non-positive rate, dt, chunk_strain or sample_dphi, or
     probe_every < 1.
     """
@@ -335,7 +340,9 @@ def compress(state: State, *, law: str = "hertz", skin: float = 0.3, rate: float
         smp.relax_steps, smp.relax_reason = rel.steps, rel.reason
         copy.velocities = None
         trace.probes[k] = copy
-        return rel.reason != "unjammed"
+        # jammed: the probe kept a contact network (a capped probe of an unjammed state
+        # may end above energy_tol, but without contacts above h_min)
+        return smp.z_relaxed >= 0.5 * z_target
 
     gate = False
     jammed = False
@@ -350,7 +357,7 @@ def compress(state: State, *, law: str = "hertz", skin: float = 0.3, rate: float
             moving = evaluate(state.positions, state.diameters, state.box, law)
             k = len(trace.samples)
             trace.samples.append(Sample(state.phi, _z(h, state.n, 0.0), moving.pressure))
-            gate = gate or trace.samples[k].z_naive >= probe_z
+            gate = not naive_only and (gate or trace.samples[k].z_naive >= probe_z)
             if jammed:
                 probe(k, state)
             elif gate and k - last_probe >= probe_every:
@@ -368,7 +375,9 @@ def compress(state: State, *, law: str = "hertz", skin: float = 0.3, rate: float
                       f"p={smp.pressure_moving:.2e} z_relaxed={smp.z_relaxed:.3f} "
                       f"relax={smp.relax_steps} {smp.relax_reason} "
                       f"evals={trace.force_evaluations}", file=progress, flush=True)
-            if done_at is None and math.isfinite(trace.z6()) and math.isfinite(trace.knee()):
+            which = "naive" if naive_only else "relaxed"
+            if done_at is None and math.isfinite(trace.z6(which)) and math.isfinite(
+                    trace.knee(which)):
                 done_at = k
             if done_at is not None and k >= done_at + extra_samples:
                 break

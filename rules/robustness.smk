@@ -1,0 +1,105 @@
+# The robustness study (issue 16): snakemake --cores 2 robustness (not part of all).
+# Delta of a few near-mono points under each protocol, from the same seeds, configured
+# in config.yaml's `robustness:` section. One file per packing under
+# {OUT}/robustness/<protocol>/: an interrupted run resumes, finished packings are kept.
+# paper_md_z6 and paper_md_knee come from ONE damped compression (rule robustness_md).
+
+ROBUSTNESS = FILLED["robustness"]
+ROBUSTNESS_BASE = {"law": FILLED["simulation"]["law"],
+                   **FILLED["simulation"]["protocol_settings"],
+                   **ROBUSTNESS["protocol_settings"]}
+ROBUSTNESS_RUN = "n~{n}_Rr~{Rr}_Xs~{Xs}_seed~{seed}"
+ROBUSTNESS_MD = ("paper_md_z6", "paper_md_knee")
+
+
+def robustness_packings():
+    """Every packing file of the design, (point, protocol, seed) order."""
+    n = ROBUSTNESS["n_particles"]
+    return [f"{OUT}/robustness/{protocol}/n~{n}_Rr~{float(p['size_ratio'])}_"
+            f"Xs~{float(p['x_small'])}_seed~{seed}.nc"
+            for p in ROBUSTNESS["points"] for protocol in ROBUSTNESS["protocols"]
+            for seed in ROBUSTNESS["seeds"]]
+
+
+rule robustness:
+    input:
+        f"{OUT}/robustness.nc",
+        expand(f"{FIGURES}/robustness.{{ext}}", ext=["pdf", "png"]),
+
+
+rule robustness_jam:
+    output:
+        f"{OUT}/robustness/{{protocol}}/{ROBUSTNESS_RUN}.nc",
+    wildcard_constraints:
+        protocol="extrapolate|bisect|paper_z6",
+    params:
+        settings=lambda wc: {**ROBUSTNESS_BASE, "protocol": wc.protocol},
+        job=lambda wc: {"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
+                        "seed": int(wc.seed)},
+        source=SOURCE,
+    log:
+        f"{OUT}/logs/robustness/{{protocol}}/{ROBUSTNESS_RUN}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=120,
+    conda:
+        "../envs/loosejam.yaml"
+    script:
+        "../scripts/robustness_jam.py"
+
+
+rule robustness_md:
+    output:
+        paper_md_z6=f"{OUT}/robustness/paper_md_z6/{ROBUSTNESS_RUN}.nc",
+        paper_md_knee=f"{OUT}/robustness/paper_md_knee/{ROBUSTNESS_RUN}.nc",
+    params:
+        settings=ROBUSTNESS_BASE,
+        job=lambda wc: {"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
+                        "seed": int(wc.seed)},
+        source=SOURCE,
+    log:
+        f"{OUT}/logs/robustness/paper_md/{ROBUSTNESS_RUN}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=120,
+    conda:
+        "../envs/loosejam.yaml"
+    script:
+        "../scripts/robustness_md.py"
+
+
+rule robustness_aggregate:
+    input:
+        robustness_packings(),
+    output:
+        f"{OUT}/robustness.nc",
+    params:
+        config=lambda wildcards: dict(FILLED),
+    log:
+        f"{OUT}/logs/robustness_aggregate.log",
+    conda:
+        "../envs/loosejam.yaml"
+    threads: 1
+    script:
+        "../scripts/robustness_aggregate.py"
+
+
+rule robustness_figure:
+    input:
+        f"{OUT}/robustness.nc",
+    output:
+        pdf=report(f"{FIGURES}/robustness.pdf", caption="../report/robustness.rst",
+                   category="Robustness", subcategory="PDF"),
+        png=report(f"{FIGURES}/robustness.png", caption="../report/robustness.rst",
+                   category="Robustness", subcategory="Figure"),
+    params:
+        stem=lambda wildcards, output: os.path.splitext(output.pdf)[0],
+    log:
+        f"{OUT}/logs/robustness_figure.log",
+    conda:
+        "../envs/loosejam.yaml"
+    threads: 1
+    script:
+        "../scripts/robustness_figure.py"
