@@ -13,14 +13,18 @@ is a *naive* contact; a compressed fluid carries its viscous stress through such
 rate-made overlaps, so the naive Z is ~4.5 from the first percent of strain and
 reaches 6 below jamming at every rate (the issue's prototype: phi = 0.616-0.625, not
 converging). The *converged* count used for the stopping values is that of a relaxed
-probe: at every sample (each ``md_sample_dphi`` of phi) a copy of the moving state is
-relaxed at fixed box with the same damped dynamics until it is either unjammed (energy
-per particle below ``energy_tol``) or force balanced (largest net force below
-``md_relax_force_tol`` x the mean contact force); its contacts are the pairs with
-h = 1 - r/sigma_ij > h_min, h_min = (5 energy_tol / 2)^(2/5) for Hertz (the overlap of a
-single pair holding the energy ``energy_tol``: smaller overlaps are what the relaxation
-tolerance leaves, not contacts). The compression itself goes on from the moving state,
-so the protocol stays a constant-rate compression and the probes only measure it.
+probe: at a sample (every ``md_sample_dphi`` of phi) a copy of the moving state is
+relaxed at fixed box (FIRE, :func:`fire_relaxer`, at most ``md_relax_max_steps``
+iterations, force tolerance ``md_relax_force_tol``; :func:`relax` is the same with
+damped dynamics, too slow near phi_J because the last Hertz overlaps decay only as a
+power of time) and its contacts are the pairs with h = 1 - r/sigma_ij > ``md_h_min``
+(1e-5: the overlap of a contact carrying a force h^(3/2) ~ 3e-8, i.e. a packing at a
+pressure of order 1e-8; a capped probe of an unjammed state keeps only smaller
+overlaps, a jammed one at the pressures of the stops, 1e-6 to 1e-4, overlaps of 1e-4 to
+1e-3). The compression itself goes on from the moving state, so the protocol stays a
+constant-rate compression and the probes only measure it. Below jamming the probes
+are spaced ``md_probe_every`` samples apart; once one keeps a network (Z >= 3) the
+skipped samples are probed too, and every later one.
 
 Z over *all* particles (the paper's Z_c, rattlers included) is sampled at each probe.
 Two stopping values come from one compression:
