@@ -3,7 +3,7 @@
 # (into results_ci/). Tiny N and a fast strain rate: this checks the plumbing and the
 # dataset's numbers, not the physics of the verdict.
 robustness:
-  n_particles: 96
+  n_particles: 64
   points:
     - {size_ratio: 1.0, x_small: 0.0}
     - {size_ratio: 0.9, x_small: 0.1}

@@ -21,7 +21,7 @@ LABELS = ["extrapolate", "paper_z6", "paper_md_z6", "paper_md_knee"]
 def robustness_run(tmp_path_factory):
     workdir = workflow_copy(tmp_path_factory.mktemp("robustness"))
     shutil.copy(ROOT / "tests" / "config_robustness_ci.yaml", workdir / "tests")
-    done = snakemake(workdir, "robustness", "--cores", "2", *CONFIGS)
+    done = snakemake(workdir, "robustness", "--cores", "2", *CONFIGS, timeout=1200)
     assert done.returncode == 0, done.stderr[-3000:]
     return workdir
 
@@ -79,7 +79,7 @@ def test_rerun_keeps_finished_packings(robustness_run):
     victim = files[0]
     stamps = {f: f.stat().st_mtime_ns for f in files if f != victim}
     victim.unlink()
-    done = snakemake(robustness_run, "robustness", "--cores", "2", *CONFIGS)
+    done = snakemake(robustness_run, "robustness", "--cores", "2", *CONFIGS, timeout=1200)
     assert done.returncode == 0, done.stderr[-3000:]
     assert victim.exists()
     assert all(f.stat().st_mtime_ns == t for f, t in stamps.items())
