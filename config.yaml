@@ -42,3 +42,14 @@ theory:
     n_x_small: 201
     size_ratio_min: 0.5
     x_small_min: 1.0e-4
+
+robustness:            # snakemake --cores 2 robustness (not in all): Delta under each protocol
+  n_particles: 5000
+  points:              # the mono reference first
+    - {size_ratio: 1.0, x_small: 0.0}
+    - {size_ratio: 0.9, x_small: 0.1}
+    - {size_ratio: 0.95, x_small: 0.02}
+    - {size_ratio: 0.85, x_small: 0.05}
+  seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+  protocols: [extrapolate, paper_z6, paper_md_z6, paper_md_knee]
+  protocol_settings: {}  # e.g. md_strain_rate: 1.0e-5 (the default, the slowest measured)
