@@ -269,4 +269,8 @@ rule accuracy_figure:
         "scripts/accuracy_figure.py"
 
 
+# --------------------------------------------------------------------------------------
+# 7. The robustness study: snakemake --cores 2 robustness (rules/robustness.smk).
+# --------------------------------------------------------------------------------------
 include: "rules/polydisperse.smk"
+include: "rules/robustness.smk"

@@ -13,7 +13,7 @@ grid:
 simulation:
   n_particles: 5000      # N spheres per packing
   law: hertz             # hertz (the paper's) or harmonic
-  protocol: extrapolate  # extrapolate (default), bisect (O'Hern reference), paper (Z = 6 rule)
+  protocol: extrapolate  # extrapolate (default), bisect (O'Hern), paper_z6, paper_md_z6, paper_md_knee
   # Protocol knobs (quench_phi, pressure_floor, force_tol, FIRE, ...): each one's
   # default, range and meaning are in src/loosejam/schemas/config.schema.yaml under
   # simulation.protocol_settings; set here only those you change, e.g.
@@ -49,3 +49,14 @@ polydisperse:            # snakemake --cores 2 polydisperse (not in all; protoco
   placement: quantile    # sizes at the (i + 1/2)/N quantiles (or random, from the seed)
   closures: [bmcsl, percus_yevick]                  # theory curves (any number of species)
   theory_points: 61      # fine delta grid of the theory curves
+
+robustness:            # snakemake --cores 2 robustness (not in all): Delta under each protocol
+  n_particles: 5000
+  points:              # the mono reference first
+    - {size_ratio: 1.0, x_small: 0.0}
+    - {size_ratio: 0.9, x_small: 0.1}
+    - {size_ratio: 0.95, x_small: 0.02}
+    - {size_ratio: 0.85, x_small: 0.05}
+  seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+  protocols: [extrapolate, paper_z6, paper_md_z6, paper_md_knee]
+  protocol_settings: {}  # e.g. md_strain_rate: 1.0e-5 (the default, the slowest measured)

@@ -1,8 +1,9 @@
 """Jamming protocols: phi_J, Z, rattlers and order of one (R_r, X_s, seed) packing.
 
 ``packing`` (composition, rounding, random start, sizes from any distribution),
-``protocols`` (bisect, extrapolate, paper), ``job`` (one job -> one dataset).
-Uses ``analysis``, ``dem`` and ``theory.distributions``.
+``protocols`` (bisect, extrapolate, paper_z6, paper_md_*), ``dynamic`` (the damped
+uniaxial compression of paper_md_*), ``job`` (one job -> one dataset). Uses
+``analysis``, ``dem`` and ``theory.distributions``.
 """
 
 from ..io import STATUS_FLAGS

@@ -22,10 +22,15 @@ below ``energy_tol`` (1e-16 eps), *jammed* when FIRE converges on forces
   ``quench``: jump from the minimised start straight to ``quench_phi`` (above
   jamming) and minimise; ``compress``: the bisection's own step compression up to
   its first jammed state.
-* ``paper``: the paper's rule as written: uniaxial compression along z in strain
-  steps with a minimisation each, until Z over all particles (rattlers included)
-  reaches ``paper_z_target`` = 6; phi is interpolated linearly in Z between the last two
-  steps. It is offered to measure its bias, not as a definition of phi_J.
+* ``paper_z6`` (formerly ``paper``): the paper's rule, quasi-static: uniaxial
+  compression along z in strain steps with a minimisation each, until Z over all
+  particles (rattlers included) reaches ``paper_z_target`` = 6; phi is interpolated
+  linearly in Z between the last two steps. It is offered to measure its bias, not
+  as a definition of phi_J.
+* ``paper_md_z6`` and ``paper_md_knee``: the paper's rule as a DEM runs it, a damped
+  uniaxial compression at a constant strain rate (:mod:`loosejam.jamming.dynamic`),
+  stopped where the relaxed Z reaches 6, or at the knee of Z(phi). One compression
+  gives both values.
 
 Units: packing fractions dimensionless; pressure in eps/d_l^3; energies in eps.
 """
@@ -44,7 +49,9 @@ from ..config import check_protocol_settings, settings_defaults
 from ..dem import MinimiseResult, Scene, State, contacts, minimise
 from .packing import set_phi
 
-PROTOCOLS = ("extrapolate", "bisect", "paper")
+PROTOCOLS = ("extrapolate", "bisect", "paper_z6", "paper_md_z6", "paper_md_knee")
+#: the damped-dynamics protocols (one compression gives both stopping values).
+MD_PROTOCOLS = ("paper_md_z6", "paper_md_knee")
 PREPARATIONS = ("quench", "compress")
 
 
@@ -75,7 +82,13 @@ class ProtocolSettings:
     ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``, and the
     cost levers (commented where they are defined): ``rungs``,
     ``coarse_steps_per_decade``, ``quench_force_tol``, ``quench_dt_start``.
-    Paper rule: ``strain_step`` (relative change of L_z per step), ``paper_z_target``.
+    Paper rule: ``strain_step`` (relative change of L_z per step), ``paper_z_target``,
+    ``paper_z6_count`` ("any" overlap or "above_h_min", see :func:`uniaxial_to_z`).
+    Damped compression (paper_md_*; see :func:`loosejam.jamming.dynamic.compress`):
+    ``md_strain_rate`` (1/t0), ``md_dt`` (t0), ``md_gamma`` (m/t0),
+    ``md_chunk_strain``, ``md_sample_dphi``, ``md_probe_z``, ``md_probe_every``,
+    ``md_relax_force_tol``, ``md_relax_max_steps``, ``md_h_min``, ``md_knee_fraction``,
+    ``md_phi_max``.
 
     Raises ValueError naming the field for an out-of-range value.
     """
@@ -101,6 +114,20 @@ class ProtocolSettings:
     # paper rule
     strain_step: float = _DEFAULTS["strain_step"]
     paper_z_target: float = _DEFAULTS["paper_z_target"]
+    paper_z6_count: str = _DEFAULTS["paper_z6_count"]
+    # damped uniaxial compression (paper_md_z6, paper_md_knee)
+    md_strain_rate: float = _DEFAULTS["md_strain_rate"]
+    md_dt: float = _DEFAULTS["md_dt"]
+    md_gamma: float = _DEFAULTS["md_gamma"]
+    md_chunk_strain: float = _DEFAULTS["md_chunk_strain"]
+    md_sample_dphi: float = _DEFAULTS["md_sample_dphi"]
+    md_probe_z: float = _DEFAULTS["md_probe_z"]
+    md_probe_every: int = _DEFAULTS["md_probe_every"]
+    md_relax_force_tol: float = _DEFAULTS["md_relax_force_tol"]
+    md_relax_max_steps: int = _DEFAULTS["md_relax_max_steps"]
+    md_h_min: float = _DEFAULTS["md_h_min"]
+    md_knee_fraction: float = _DEFAULTS["md_knee_fraction"]
+    md_phi_max: float = _DEFAULTS["md_phi_max"]
     # FIRE time step scaled to the contact stiffness (see Driver.minimise)
     adaptive_dt: bool = _DEFAULTS["adaptive_dt"]
     dt_factor: float = _DEFAULTS["dt_factor"]
@@ -542,8 +569,12 @@ def run_protocol(settings: ProtocolSettings, state: State, label: str = "",
                     raise _NotJammed(f"quench to phi={settings.quench_phi} did not jam")
             driver.report("prepared", prepared, prepared_result, force=True)
             outcome = decompress_and_fit(driver, prepared, prepared_result, slope_from=branch)
-        else:
+        elif settings.protocol == "paper_z6":
             outcome = uniaxial_to_z(driver, state, start)
+        else:
+            from .dynamic import md_outcomes
+
+            outcome = md_outcomes(driver, state)[settings.protocol]
     except BudgetExceeded as exc:
         return Outcome(math.nan, math.nan, state, None, "not converged", str(exc),
                        capped_minimisations=driver.capped_minimisations), driver
@@ -575,28 +606,62 @@ def _jammed_from_start(driver: Driver, state: State, start: MinimiseResult) -> O
     return Outcome(0.5 * (low + high), 0.5 * (high - low), jammed_state, jammed)
 
 
-def z_all_particles(state: State) -> float:
-    """Mean contacts per particle over all particles (rattlers included), 2 N_c / N."""
-    i, _ = contacts(state.positions, state.diameters, state.box)
-    return 2.0 * i.size / state.n
+def z_all_particles(state: State, h_min: float = 0.0) -> float:
+    """Mean contacts per particle over all particles (rattlers included), 2 N_c / N.
+
+    A contact is a pair with h = 1 - r/sigma_ij > ``h_min`` (0: any overlap).
+    """
+    if h_min <= 0.0:
+        i, _ = contacts(state.positions, state.diameters, state.box)
+        return 2.0 * i.size / state.n
+    from .dynamic import overlaps
+
+    _, _, h = overlaps(state)
+    return 2.0 * float(np.count_nonzero(h > h_min)) / state.n
+
+
+def _crossing(rows: list[tuple[float, float, float]], column: int, target: float):
+    """(phi, half step) where column ``column`` of the trace first reaches ``target``."""
+    for k in range(1, len(rows)):
+        z_prev, z_now = rows[k - 1][column], rows[k][column]
+        if z_now >= target:
+            phi_prev, phi_now = rows[k - 1][0], rows[k][0]
+            frac = (target - z_prev) / (z_now - z_prev) if z_now > z_prev else 1.0
+            return phi_prev + frac * (phi_now - phi_prev), 0.5 * (phi_now - phi_prev), k
+    return math.nan, math.nan, -1
 
 
 def uniaxial_to_z(driver: Driver, state: State, start: MinimiseResult) -> Outcome:
-    """The paper's rule: compress L_z in strain steps until Z (all particles) reaches
-    ``paper_z_target``."""
+    """The paper's rule: compress L_z in strain steps until Z (all particles) >= paper_z_target.
+
+    Both counts are followed, any overlap and h > h_min with h_min the overlap of one
+    pair holding the energy ``energy_tol`` (:func:`loosejam.jamming.dynamic.
+    contact_threshold`; the scale the minimiser's unjammed tolerance leaves); the
+    compression goes on until both reached paper_z_target. ``paper_z6_count`` picks the one
+    that gives phi ("any" or "above_h_min"); ``trace`` holds (phi, Z any, Z above
+    h_min, pressure) per step, so one run measures the residual-overlap artefact.
+    The Outcome's state and result are those of the step where the chosen count crossed.
+    """
+    from .dynamic import contact_threshold
+
     s = driver.settings
-    z_prev, phi_prev = z_all_particles(state), state.phi
+    h_min = contact_threshold(s.energy_tol, s.law)
+    column = 1 if s.paper_z6_count == "any" else 2
+    rows = [(state.phi, z_all_particles(state), z_all_particles(state, h_min), start.pressure)]
     result = start
+    chosen = None
     while True:
         box = state.box.copy()
         # Coarse steps while unjammed (Z ~ 0 there), quasi-static ones once jammed.
         box[2] *= 1.0 - s.strain_step * (1.0 if driver.jammed(result) else 10.0)
         state.set_box(box)
         result = driver.minimise(state, decide=True)  # quasi-static: fully relaxed
-        z_now = z_all_particles(state)
+        rows.append((state.phi, z_all_particles(state), z_all_particles(state, h_min),
+                     result.pressure))
         driver.report("uniaxial", state, result)
-        if z_now >= s.paper_z_target:
-            frac = (s.paper_z_target - z_prev) / (z_now - z_prev) if z_now > z_prev else 1.0
-            phi = phi_prev + frac * (state.phi - phi_prev)
-            return Outcome(phi, 0.5 * (state.phi - phi_prev), state, result)
-        z_prev, phi_prev = z_now, state.phi
+        if chosen is None and rows[-1][column] >= s.paper_z_target:
+            chosen = state.copy(), result
+        if rows[-1][1] >= s.paper_z_target and rows[-1][2] >= s.paper_z_target:
+            break
+    phi, err, _ = _crossing(rows, column, s.paper_z_target)
+    return Outcome(phi, err, chosen[0], chosen[1], trace=rows)

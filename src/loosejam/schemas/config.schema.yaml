@@ -73,9 +73,9 @@ properties:
         enum: [hertz, harmonic]
         default: hertz
       protocol:
-        description: extrapolate (default), bisect (O'Hern reference) or paper (Z = 6 rule).
+        description: extrapolate (default), bisect (O'Hern reference), paper_z6 (the paper's Z = 6 rule, minimised), paper_md_z6 or paper_md_knee (the paper's rule as a damped compression).
         type: string
-        enum: [extrapolate, bisect, paper]
+        enum: [extrapolate, bisect, paper_z6, paper_md_z6, paper_md_knee]
         default: extrapolate
       protocol_settings:
         description: >
@@ -124,14 +124,45 @@ properties:
           max_dphi: {type: number, exclusiveMinimum: 0, default: 0.01,
                      description: "extrapolate: largest decompression step in phi"}
           strain_step: {type: number, exclusiveMinimum: 0, default: 2.0e-4,
-                        description: "paper: relative compression of L_z per step once jammed"}
+                        description: "paper_z6: relative compression of L_z per step once jammed"}
           paper_z_target:
             type: number
             exclusiveMinimum: 0
             default: 6.0
             description: >
-              paper: contact number over all particles (rattlers included) at which the
-              paper's uniaxial rule stops (not theory.z_target, the theory's RCP condition)
+              paper_z6, paper_md_z6: contact number over all particles (rattlers included) at
+              which the paper's uniaxial rule stops (not theory.z_target, the theory's RCP condition)
+          paper_z6_count: {type: string, enum: [any, above_h_min], default: any,
+                           description: "paper_z6: contacts are pairs with any overlap, or with
+                             h above the overlap one pair holding energy_tol leaves"}
+          md_strain_rate: {type: number, exclusiveMinimum: 0, default: 1.0e-5,
+                           description: "paper_md_*: strain rate of L_z (1/t0)"}
+          md_dt: {type: number, exclusiveMinimum: 0, default: 0.2,
+                  description: "paper_md_*: velocity-Verlet time step (t0)"}
+          md_gamma: {type: number, minimum: 0, default: 0.5,
+                     description: "paper_md_*: viscous damping coefficient (m/t0)"}
+          md_chunk_strain: {type: number, exclusiveMinimum: 0, default: 1.0e-4,
+                            description: "paper_md_*: largest affine strain of one box update"}
+          md_sample_dphi: {type: number, exclusiveMinimum: 0, default: 2.5e-4,
+                           description: "paper_md_*: spacing in phi of the Z samples"}
+          md_probe_z: {type: number, exclusiveMinimum: 0, default: 5.0,
+                       description: "paper_md_*: naive Z from which relaxed probes start"}
+          md_probe_every: {type: integer, minimum: 1, default: 8,
+                           description: "paper_md_*: samples between probes below jamming"}
+          md_relax_force_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-3,
+                               description: "paper_md_*: a probe is balanced at max force <
+                                 this x mean contact force"}
+          md_relax_max_steps: {type: integer, minimum: 1, default: 20000,
+                               description: "paper_md_*: FIRE iterations allowed per probe"}
+          md_h_min: {type: number, exclusiveMinimum: 0, default: 1.0e-5,
+                     description: "paper_md_*: a probe's contact is a pair with h = 1 -
+                       r/sigma_ij above this"}
+          md_knee_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+                             default: 0.1,
+                             description: "paper_md_knee: the knee is where dZ/dphi falls
+                               below this fraction of its peak"}
+          md_phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.75,
+                       description: "paper_md_*: the compression gives up here"}
           adaptive_dt: {type: boolean, default: true,
                         description: "FIRE time step scaled to the contact stiffness (unless fire.dt_start is set)"}
           dt_factor: {type: number, exclusiveMinimum: 0, default: 0.025,
@@ -272,7 +303,8 @@ properties:
           properties:
             name: {type: string, pattern: "^[A-Za-z0-9_-]+$",
                    description: "Label of the method (a file-name-safe word)"}
-            protocol: {type: string, enum: [extrapolate, bisect, paper]}
+            protocol: {type: string, enum: [extrapolate, bisect, paper_z6, paper_md_z6,
+                                                 paper_md_knee]}
             knob: {type: string, description: "The ProtocolSettings field varied"}
             levels: {type: array, minItems: 2, items: {type: number},
                      description: "Values of the knob, loosest first; the last is the reference"}
@@ -373,3 +405,59 @@ properties:
         type: integer
         minimum: 2
         default: 61
+  robustness:
+    description: >
+      The robustness study (snakemake --cores 2 robustness, not part of all): Delta of
+      a few near-mono points under each protocol, from the same seeds, at the paper's
+      N, so that the verdict does not depend on the protocol or on luck. One file per
+      packing (results/robustness/<protocol>/...): an interrupted run resumes.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_particles:
+        description: Number of spheres N per packing (the paper's 5000).
+        type: integer
+        minimum: 2
+        default: 5000
+      points:
+        description: >
+          Compositions, the mono reference first (R_r = 1 or X_s = 0); Delta of every
+          other point is relative to it under the same protocol.
+        type: array
+        minItems: 2
+        items:
+          type: object
+          additionalProperties: false
+          required: [size_ratio, x_small]
+          properties:
+            size_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
+            x_small: {type: number, minimum: 0, maximum: 1}
+        default:
+          - {size_ratio: 1.0, x_small: 0.0}
+          - {size_ratio: 0.9, x_small: 0.1}
+          - {size_ratio: 0.95, x_small: 0.02}
+          - {size_ratio: 0.85, x_small: 0.05}
+      seeds:
+        description: Seeds of the random starts (the same seeds at every point).
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+      protocols:
+        description: >
+          Protocols compared (labels of loosejam.jamming.PROTOCOLS). paper_md_z6 and
+          paper_md_knee come from one damped compression per packing.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [extrapolate, bisect, paper_z6, paper_md_z6,
+                                     paper_md_knee]}
+        default: [extrapolate, paper_z6, paper_md_z6, paper_md_knee]
+      protocol_settings:
+        description: >
+          ProtocolSettings fields for every protocol of the study, over the
+          simulation's protocol_settings (e.g. md_strain_rate for a faster CI run).
+        type: object
+        default: {}
