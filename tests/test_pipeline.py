@@ -7,6 +7,7 @@ produced and what a config edit, a kill or a non-converging packing do to the ne
 
 from __future__ import annotations
 
+import base64
 import os
 import re
 import signal
@@ -115,6 +116,19 @@ def test_adding_an_x_small_value_plans_only_the_new_jobs(ci_run):
     assert "Rr~0.85_Xs~0.3_seed~1" in done.stdout + done.stderr
 
 
+def _incomplete_outputs(workdir: Path) -> set[str]:
+    """Outputs Snakemake marks incomplete (.snakemake/incomplete: one file per output,
+    named by the url-safe base64 of its path, long names split into '@' folders)."""
+    root = workdir / ".snakemake" / "incomplete"
+    names = set()
+    for marker in root.rglob("*"):
+        if marker.is_file() and marker.name != "migration_underway":
+            parts = marker.relative_to(root).parts
+            encoded = "".join(part.lstrip("@") for part in parts)
+            names.add(base64.urlsafe_b64decode(encoded).decode())
+    return names
+
+
 def test_killed_run_loses_nothing_finished_and_completes(ci_run):
     config = _write_config(ci_run, "kill.yaml", grid={"seeds": [1, 2, 3, 4]})
     packings = ci_run / "results_ci" / "packings"
@@ -143,7 +157,12 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait(timeout=30)
-    finished = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")}
+    # A file renamed into place by a job that TERM stopped before it exited is one
+    # Snakemake recorded as incomplete: the rerun may redo it (same key, same values).
+    # Every packing whose job Snakemake saw finish must survive untouched.
+    incomplete = _incomplete_outputs(ci_run)
+    finished = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")
+                if str(p.relative_to(ci_run)) not in incomplete}
     assert len(finished) > len(before)
     done = snakemake(ci_run, "--cores", "2", "--rerun-incomplete", *config)
     assert done.returncode == 0, done.stderr[-3000:]
