@@ -137,10 +137,14 @@ def quick_start_commands() -> list[str]:
 
 
 def ci_command() -> str:
-    """The last command line of .ci/run (comments and blank lines skipped)."""
+    """The command line of .ci/run that installs and tests (the one that makes the venv;
+    after it only the archive's drift guard runs)."""
     lines = (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
     commands = [ln.strip() for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
-    return commands[-1]
+    (command,) = [c for c in commands if c.startswith("python3 -m venv")]
+    after = commands[commands.index(command) + 1:]
+    assert after == ["loosejam archive verify --n 2"], after
+    return command
 
 
 def test_quick_start_has_two_one_line_commands_with_one_install():
