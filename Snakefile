@@ -195,7 +195,7 @@ rule figures:
 
 
 # --------------------------------------------------------------------------------------
-# 6. The accuracy study: snakemake --cores 2 accuracy (README "What accuracy costs").
+# 6. The accuracy study: snakemake --cores 2 accuracy (docs/accuracy.md).
 # --------------------------------------------------------------------------------------
 ACCURACY = config["accuracy"]
 ACCURACY_METHODS = {m["name"]: m for m in ACCURACY["methods"]}

@@ -1,7 +1,7 @@
 # SLURM profile: snakemake --workflow-profile profiles/slurm
 # Needs the official executor plugin, snakemake-executor-plugin-slurm (in the `test`
 # extra: pip install -e '.[test]'). Tested against a single-node Slurm 22.05 by
-# tests/slurm/test_slurm.py; the README's "SLURM" paragraph says how the sizes were found.
+# tests/slurm/test_slurm.py; docs/pipeline.md ("On a SLURM cluster") says how the sizes were found.
 # SITE VALUES: the two lines marked SITE are yours to fill in; nothing else is site-specific.
 executor: slurm          # submit every job with sbatch, poll its state with sacct
 jobs: 50                 # submissions queued or running at once
@@ -17,7 +17,7 @@ default-resources:               # every rule's, unless set-resources says other
   runtime: 15                    # minutes; theory and figures take well under one
   mem_mb: 1000                   # MB; ample for theory and figures
   cpus_per_task: 1               # every rule is single-threaded (threads: 1)
-set-resources:           # per rule, sized from the benchmark files (README, "SLURM")
+set-resources:           # per rule, sized from the benchmark files (docs/pipeline.md, "Sizing")
   jam:                   # one packing. N = 5000: 40-95 CPU s, 60-125 s wall, 257 MB peak
     runtime: 5           # minutes: 2.4x the slowest packing measured; scale with N
     mem_mb: 1000         # 4x the measured peak

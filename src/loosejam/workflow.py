@@ -285,7 +285,7 @@ def aggregate_accuracy(config: Mapping[str, Any], files: list[str | Path],
 
     Adds the statistics of ``loosejam.analysis.accuracy`` and the theory's contour
     cost (``loosejam.theory.contour``, fitted closure) and prints the summary lines
-    the README quotes. ``config``: the validated config (its simulation, theory and
+    docs/accuracy.md quotes. ``config``: the validated config (its simulation, theory and
     accuracy sections). Raises KeyError for a file of a method or point not in the
     config.
     """

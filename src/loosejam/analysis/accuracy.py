@@ -160,7 +160,7 @@ def accuracy_statistics(runs: xr.Dataset, strategy_method: str, strategy_level: 
 
 
 def accuracy_summary(stats: xr.Dataset) -> list[str]:
-    """name=value lines of the numbers the README quotes (printed by the aggregate)."""
+    """name=value lines of the numbers docs/accuracy.md quotes (printed by the aggregate)."""
     lines = []
     for method in stats.method_name.values:
         knob = str(stats.knob.sel(method_name=method).item())

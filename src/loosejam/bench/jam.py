@@ -65,7 +65,7 @@ PROTOCOL_VARIANTS = {
     "extrapolate/compress": {"protocol": "extrapolate", "preparation": "compress"},
     "paper_z6": {"protocol": "paper_z6"},
 }
-# most expensive first (measured, README table), so that a --jobs pool drains evenly
+# most expensive first (measured, docs/jamming.md table), so that a --jobs pool drains evenly
 COST_ORDER = ("bisect", "paper_z6", "extrapolate/compress", "extrapolate/quench")
 
 
@@ -281,7 +281,7 @@ def physics(points, seeds, n, settings=None) -> None:
 STUDIES = {"precision": precision, "compare": compare, "cost": cost, "physics": physics,
            "evals": evals}
 #: (N, seeds) of a study when --n / --seeds are not given: ``evals`` is issue #17's
-#: measure (N = 5000, seeds 1-5), the others the README's (N = 1000, seeds 1-8).
+#: measure (N = 5000, seeds 1-5), the others docs/jamming.md's (N = 1000, seeds 1-8).
 DEFAULT_RUN = {"evals": (5000, "1,2,3,4,5")}
 
 

@@ -263,7 +263,7 @@ properties:
                         default: 1.0e-4, description: Smallest non-zero X_s of the fine grid}
   accuracy:
     description: >
-      The accuracy study (snakemake --cores 2 accuracy; README "What accuracy costs"):
+      The accuracy study (snakemake --cores 2 accuracy; docs/accuracy.md):
       each method runs from the same random starts at every precision level, for
       every N and seed, at the mono point and the binary points; results in
       <output_dir>/accuracy_cost.nc and <figures_dir>/accuracy_cost.pdf/.png.

@@ -44,7 +44,7 @@ class Closure:
         kind: one of ``CLOSURE_KINDS``.
         n_l, n_s: exponents of the added terms of Eqs. (9) and (10); used only by
             ``bmcsl_modified`` (must be > 0). The paper's fitted set is
-            n_l = 0.40, n_s = 0.85 (Figure 1 caption; see the README for why that
+            n_l = 0.40, n_s = 0.85 (Figure 1 caption; see docs/theory.md for why that
             assignment and not the swapped one of the results text).
 
     Raises:
