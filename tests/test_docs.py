@@ -39,6 +39,7 @@ GENERATED = (
     "results/valley.nc",
     "results/robustness.nc",
     "results/polydisperse.nc",
+    "results/polydisperse_theory.nc",
     "figures/robustness.*",
     "figures/polydisperse.*",
 )
