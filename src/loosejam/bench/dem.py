@@ -1,4 +1,4 @@
-"""Benchmark of the DEM engine: ``python -m loosejam.bench.dem`` prints name=value lines.
+"""Benchmark of the DEM engine: ``loosejam bench dem`` prints name=value lines.
 
 Standard system (the issue's): N = 5000 spheres, diameters 1.0 (first half) and 0.85
 (second half), periodic cube at phi = 0.66, positions ``rng.random((N, 3)) * L`` with
