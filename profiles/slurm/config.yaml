@@ -1,7 +1,8 @@
 # SLURM profile: snakemake --workflow-profile profiles/slurm
-# Needs the official executor plugin, snakemake-executor-plugin-slurm (in the `test`
-# extra: pip install -e '.[test]'). Tested against a single-node Slurm 22.05 by
-# tests/slurm/test_slurm.py; docs/pipeline.md ("On a SLURM cluster") says how the sizes were found.
+# Needs the official executor plugin, snakemake-executor-plugin-slurm (the `slurm`
+# extra: pip install -e '.[slurm]'; requirements.lock pins it). Tested against a
+# single-node Slurm 22.05 by tests/slurm/test_slurm.py; docs/pipeline.md ("On a SLURM
+# cluster") says how the sizes were found.
 # SITE VALUES: the two lines marked SITE are yours to fill in; nothing else is site-specific.
 executor: slurm          # submit every job with sbatch, poll its state with sacct
 jobs: 50                 # submissions queued or running at once
