@@ -128,7 +128,7 @@ def write_polydisperse(
 
     from .analysis.polydisperse import polydisperse_statistics
     from .config import validate_config
-    from .io import provenance_attrs, write_dataset
+    from .io import STATUS_FLAGS, provenance_attrs, status_attrs, write_dataset
 
     config = validate_config(config)
     section = config["polydisperse"]
@@ -143,7 +143,7 @@ def write_polydisperse(
             loaded[key]["status_reason"] = str(f.status_reason.values.item())
     shape = (len(families), len(deltas), len(seeds))
     data = {n: np.full(shape, np.nan) for n in PER_PACKING if n != "status"}
-    status = np.full(shape, 3, dtype=np.int8)
+    status = np.full(shape, STATUS_FLAGS["missing"], dtype=np.int8)
     reason = np.full(shape, "never ran", dtype=object)
     for a, family in enumerate(families):
         for b, delta in enumerate(deltas):
@@ -159,8 +159,7 @@ def write_polydisperse(
     ds = xr.Dataset({n: (dims, v) for n, v in data.items()},
                     coords={"family": families, "polydispersity": deltas, "seed": seeds})
     ds["status"] = (dims, status)
-    ds["status"].attrs.update({"flag_values": np.array([0, 1, 2, 3], dtype=np.int8),
-                               "flag_meanings": "ok not_converged failed missing"})
+    ds["status"].attrs.update(status_attrs())
     ds["status_reason"] = (dims, reason)
     ds = polydisperse_statistics(ds)
     with xr.open_dataset(theory_path) as f:
