@@ -55,7 +55,7 @@ def test_source_part_ignores_comments_docstrings_and_code_outside_the_engine(tmp
     _edit(pkg / "figures" / "style.py", "DPI = 300", "DPI = 301")
     _edit(pkg / "theory" / "zaccone.py", "PHI_XATOL = 1e-15", "PHI_XATOL = 1e-14")
     _edit(pkg / "analysis" / "valley.py", "import numpy as np", "import numpy as np\nX = 1")
-    _edit(pkg / "dem" / "bench.py", "SEED = 20250722", "SEED = 1")
+    _edit(pkg / "bench" / "dem.py", "SEED = 20250722", "SEED = 1")
     _edit(pkg / "workflow.py", "def aggregate(", "def unused():\n    return 1\n\n\ndef aggregate(")
     _edit(pkg / "io.py", '"omega": {"long_name": "exponent Omega',
           '"omega": {"long_name": "the exponent Omega')
@@ -66,11 +66,12 @@ def test_source_part_ignores_comments_docstrings_and_code_outside_the_engine(tmp
 @pytest.mark.parametrize("file, old, new, entry", [
     ("dem/forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140", "dem/forces.py"),
     ("dem/laws.py", "import numpy as np", "import numpy as np\nX = 2", "dem/laws.py"),
-    ("jamming/protocols.py", "pressure_floor: float = 5e-7", "pressure_floor: float = 4e-7",
+    ("jamming/protocols.py", "for _attempt in range(7):", "for _attempt in range(8):",
      "jamming/protocols.py"),
     ("analysis/order.py", "import numpy as np", "import numpy as np\nX = 3", "analysis/order.py"),
-    ("io.py", "ds.to_netcdf(tmp, engine=\"netcdf4\")",
-     "ds.to_netcdf(tmp, engine=\"netcdf4\", format=\"NETCDF4_CLASSIC\")", "io.py:write_dataset"),
+    ("io.py", "ds.to_netcdf(tmp, engine=\"netcdf4\", encoding=encoding)",
+     "ds.to_netcdf(tmp, engine=\"netcdf4\", encoding=encoding, format=\"NETCDF4_CLASSIC\")",
+     "io.py:write_dataset"),
     ("io.py", '"phi_j": {"long_name": "jamming packing fraction',
      '"phi_j": {"long_name": "the jamming packing fraction', "io.py:VARIABLES"),
     ("io.py", '"positions": {"long_name": "particle centres',
@@ -93,11 +94,15 @@ def test_closure_holds_the_engine_not_benchmarks_figures_or_theory():
                    "jamming/job.py", "analysis/observables.py", "analysis/order.py",
                    "io.py:write_dataset", "io.py:VARIABLES", "workflow.py:run_jam_job"):
         assert needed in names
+    # Of theory, only the size distributions a packing's diameters come from, and the
+    # closures that config.py (which ProtocolSettings reads its defaults from) names.
+    allowed_theory = {"theory/distributions.py", "theory/closures.py"}
     for name in names:
-        assert not name.startswith(("figures/", "theory/", "bench/")), name
+        assert not name.startswith(("figures/", "bench/")), name
+        assert not name.startswith("theory/") or name in allowed_theory, name
         assert Path(name.split(":")[0]).name not in {
             "bench.py", "handwritten.py", "valley.py", "pair_correlation.py", "lattices.py",
-            "accuracy.py", "config.py"}, name
+            "accuracy.py", "zaccone.py", "grid.py", "mixture.py"}, name
 
 
 def _key(simulation=None, point=(0.85, 0.1, 1), positions=False):
@@ -174,7 +179,7 @@ def origin(tmp_path_factory) -> Path:
     assert done.returncode == 0, done.stderr[-3000:]
     _git(work, "init", "-q")
     _git(work, "add", "Snakefile", "config.yaml", "scripts", "envs", "profiles", "report",
-         "tests", "src", "README.md", ".gitignore", "results_tiny/packings")
+         "rules", "tests", "src", "README.md", ".gitignore", "results_tiny/packings")
     _git(work, "commit", "-q", "-m", "tiny archive")
     return work
 

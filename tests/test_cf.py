@@ -98,8 +98,8 @@ def test_checker_reports_what_the_issue_found(tmp_path, monkeypatch):
 
 def test_reduced_run_datasets_are_cf_clean(ci_local_run, monkeypatch):
     out = ci_local_run.workdir / "results_ci"
-    with_positions = out / "packings" / "Rr~0.85_Xs~0.1_seed~1.nc"
-    without = out / "packings" / "Rr~0.85_Xs~0.5_seed~1.nc"
+    (with_positions,) = (out / "packings").glob("Rr~0.85_Xs~0.1_seed~1_*.nc")
+    (without,) = (out / "packings").glob("Rr~0.85_Xs~0.5_seed~1_*.nc")
     for path in (out / "phi_rcp.nc", out / "theory.nc", with_positions, without):
         assert_cf_clean(path, monkeypatch)
     with xr.open_dataset(with_positions) as ds:

@@ -76,9 +76,12 @@ def test_dataset_numbers_follow_from_the_packings(robustness_run):
 def test_rerun_keeps_finished_packings(robustness_run):
     files = sorted((robustness_run / "results_ci" / "robustness").rglob("*.nc"))
     assert len(files) == 2 * 4 * 2
+    # An interrupted run: one packing and the aggregate not yet written. (Snakemake
+    # does not remake a missing intermediate whose consumer is up to date.)
     victim = files[0]
     stamps = {f: f.stat().st_mtime_ns for f in files if f != victim}
     victim.unlink()
+    (robustness_run / "results_ci" / "robustness.nc").unlink()
     done = snakemake(robustness_run, "robustness", "--cores", "2", *CONFIGS, timeout=1200)
     assert done.returncode == 0, done.stderr[-3000:]
     assert victim.exists()

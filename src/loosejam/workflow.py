@@ -13,7 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from .config import closures_from_config, settings_values
-from .io import STATUS_FLAGS, provenance_attrs, status_attrs, write_dataset
+from .io import provenance_attrs, write_dataset
+from .status import STATUS_FLAGS, status_attrs
 from .theory import fine_axes, theory_dataset
 
 

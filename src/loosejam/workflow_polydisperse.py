@@ -128,7 +128,8 @@ def write_polydisperse(
 
     from .analysis.polydisperse import polydisperse_statistics
     from .config import validate_config
-    from .io import STATUS_FLAGS, provenance_attrs, status_attrs, write_dataset
+    from .io import provenance_attrs, write_dataset
+    from .status import STATUS_FLAGS, status_attrs
 
     config = validate_config(config)
     section = config["polydisperse"]

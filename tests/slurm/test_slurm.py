@@ -191,8 +191,8 @@ def test_the_rerun_completes_without_redoing_finished_jobs(runs):
     assert "results_ci/theory.nc" in runs.after_fault
     assert [j["State"] for j in _jobs_of_rule(runs.fault, "theory")] == ["COMPLETED"]
     assert _jobs_of_rule(rerun, "theory") == []
-    assert job_counts(rerun.output) == {"jam": JAM_POINTS, "aggregate": 1, "figures": 1,
-                                        "all": 1}
+    assert job_counts(rerun.output) == {"jam": JAM_POINTS, "aggregate": 1, "valley": 1,
+                                        "pair_correlation": 1, "figures": 1, "all": 1}
     after = _outputs(runs.workdir)
     for path, stamp in runs.after_fault.items():
         assert after[path] == stamp, f"{path} was redone"
@@ -204,7 +204,9 @@ def test_every_jam_job_ran_as_a_completed_slurm_job_step_grouped_in_one_submissi
     ran = [re.search(r"--target-jobs jam:(\S+)", step["SubmitLine"])[1]
            for step in batch["steps"] if step["State"] == "COMPLETED"]
     packings = sorted((runs.workdir / "results_ci" / "packings").glob("*.nc"))
-    expected = [p.stem.replace("~", "=").replace("_", ",") for p in packings]
+    # the stem Rr~R_Xs~X_seed~S_<key> (loosejam.archive.STEM) as Snakemake's wildcards
+    expected = [re.sub(r",([0-9a-f]+)$", r",key=\1", p.stem.replace("~", "=").replace("_", ","))
+                for p in packings]
     assert len(expected) == JAM_POINTS
     assert sorted(ran) == sorted(expected)
     assert all(job["State"] == "COMPLETED" for job in runs.rerun.jobs.values())

@@ -6,7 +6,7 @@ uniaxial compression of paper_md_*), ``job`` (one job -> one dataset). Uses
 ``analysis``, ``dem`` and ``theory.distributions``.
 """
 
-from ..io import STATUS_FLAGS
+from ..status import STATUS_FLAGS
 from .job import JamResult, jam_dataset, jam_packing, summary_line
 from .packing import Composition, check_sizes, composition, diameters_for, initial_state
 from .protocols import PREPARATIONS, PROTOCOLS, ProtocolSettings, run_protocol

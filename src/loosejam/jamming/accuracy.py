@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from ..io import STATUS_FLAGS
+from ..status import STATUS_FLAGS
 from .packing import composition, initial_state
 from .protocols import STDERR, ProtocolSettings, run_protocol
 

@@ -21,8 +21,8 @@ import xarray as xr
 
 from ..analysis import PackingObservables, packing_observables, species_from_diameters
 from ..dem import State
-from ..io import STATUS_FLAGS, status_attrs
-from ..theory.rules import size_statistics
+from ..status import STATUS_FLAGS, status_attrs
+from ..theory.distributions import size_statistics
 from .packing import Composition, check_sizes, composition, initial_state
 from .protocols import STDERR, Outcome, ProtocolSettings, run_protocol
 

@@ -194,7 +194,6 @@ def diameters_for(
             (``distributions.check_family``), a bad mixture, or a size set the engine
             does not support (``check_sizes``).
     """
-    from ..theory.mixture import mixture_species
 
     if isinstance(n, bool) or int(n) != n or n < 2:
         raise ValueError(f"n={n!r}: must be an integer >= 2")
@@ -222,7 +221,7 @@ def diameters_for(
     else:
         if diameters is None or fractions is None:
             raise ValueError("diameters and fractions go together")
-        sizes, x = mixture_species(diameters, fractions)
+        sizes, x = distributions.mixture_species(diameters, fractions)
         counts = discrete_counts(x, n)
         d = np.repeat(sizes, counts)
         if placement == "random":

@@ -9,6 +9,7 @@ Gamma, uniform, truncated power law, by their moments).
 """
 
 from .closures import CLOSURE_KINDS, Closure, bmcsl_compressibility, contact_values
+from .distributions import size_statistics
 from .grid import fine_axes, theory_dataset
 from .mixture import (
     MIXTURE_CLOSURES,
@@ -26,7 +27,6 @@ from .rules import (
     rules_for_distribution,
     santos_phi_j,
     santos_phi_j_moments,
-    size_statistics,
 )
 from .zaccone import (
     coordination_number,

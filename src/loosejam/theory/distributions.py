@@ -31,6 +31,7 @@ series, so delta = 1e-8 is exact to round-off. Units: diameters in units of the 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from scipy import optimize, special
@@ -195,3 +196,71 @@ def quantile(family: str, polydispersity: float, q: np.ndarray | float) -> np.nd
     if family == "uniform":
         return lo + q * (hi - lo)
     return (lo**-2 - q * (lo**-2 - hi**-2)) ** -0.5
+
+
+#: relative tolerance on sum(fractions) = 1
+FRACTION_SUM_TOL = 1e-9
+
+
+def mixture_species(
+    diameters: Sequence[float] | np.ndarray, fractions: Sequence[float] | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Validate a discrete mixture; return (d, x) as float arrays, x summing to 1.
+
+    Args:
+        diameters: d_i > 0, one per species (any unit; repeats allowed).
+        fractions: number fractions x_i >= 0, summing to 1 within 1e-9 (then
+            renormalised to sum exactly 1).
+
+    Raises:
+        ValueError: different lengths, no species, a non-finite or non-positive
+            diameter, a negative fraction, or a sum away from 1 (names the value).
+    """
+    d = np.asarray(diameters, dtype=float).reshape(-1)
+    x = np.asarray(fractions, dtype=float).reshape(-1)
+    if d.size == 0 or d.shape != x.shape:
+        raise ValueError(f"diameters ({d.size}) and fractions ({x.size}) must be non-empty "
+                         "and of the same length")
+    if not np.all(np.isfinite(d) & (d > 0.0)):
+        raise ValueError(f"diameters={d.tolist()}: each must be finite and > 0")
+    if not np.all(np.isfinite(x) & (x >= 0.0)):
+        raise ValueError(f"fractions={x.tolist()}: each must be finite and >= 0")
+    total = float(x.sum())
+    if abs(total - 1.0) > FRACTION_SUM_TOL:
+        raise ValueError(f"fractions sum to {total!r}: number fractions must sum to 1")
+    return d, x / total
+
+
+def size_statistics(
+    diameters: np.ndarray, fractions: np.ndarray | None = None
+) -> tuple[float, float, float]:
+    """(mean, delta, S) of a number distribution of diameters: mean, s.d./mean, skewness.
+
+    Args:
+        diameters: d_i > 0 (any unit), e.g. one per sphere of a packing.
+        fractions: number weights x_i (summing to 1); None weighs every d_i equally.
+
+    Central moments are summed about the mean (no raw-moment cancellation), so a
+    nearly mono set gives delta and S to round-off. S = 0 where delta = 0. Dimensionless
+    apart from the mean (units of d).
+
+    Raises:
+        ValueError: no diameters, a non-positive one, or weights of another length,
+            negative, or not summing to 1 within 1e-9.
+    """
+    d = np.asarray(diameters, dtype=float).reshape(-1)
+    x = np.full(d.size, 1.0 / max(d.size, 1)) if fractions is None else (
+        np.asarray(fractions, dtype=float).reshape(-1))
+    if d.size == 0 or x.shape != d.shape:
+        raise ValueError("size_statistics: need as many weights as diameters (at least 1)")
+    if not np.all(np.isfinite(d) & (d > 0)) or not np.all(np.isfinite(x) & (x >= 0)):
+        raise ValueError("size_statistics: diameters must be > 0 and weights >= 0")
+    if abs(float(x.sum()) - 1.0) > 1e-9:
+        raise ValueError(f"size_statistics: weights sum to {float(x.sum())!r}, not 1")
+    mean = float(x @ d)
+    c = d - mean
+    var = float(x @ c**2)
+    if var <= (1e-15 * mean) ** 2:
+        return mean, 0.0, 0.0
+    sd = math.sqrt(var)
+    return mean, sd / mean, float(x @ c**3) / sd**3

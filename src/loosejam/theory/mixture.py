@@ -37,6 +37,7 @@ from scipy.optimize import elementwise
 
 from . import distributions
 from .closures import Closure
+from .distributions import mixture_species
 from .zaccone import (
     PHI_BRACKET,
     PHI_CP_DEFAULT,
@@ -48,43 +49,12 @@ from .zaccone import (
 
 #: closures defined for any number of species
 MIXTURE_CLOSURES: tuple[str, ...] = ("bmcsl", "percus_yevick")
-#: relative tolerance on sum(fractions) = 1
-FRACTION_SUM_TOL = 1e-9
 
 
 def _closure(closure: str | Closure) -> Closure:
     if isinstance(closure, Closure):
         return closure
     return Closure(str(closure))
-
-
-def mixture_species(
-    diameters: Sequence[float] | np.ndarray, fractions: Sequence[float] | np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Validate a discrete mixture; return (d, x) as float arrays, x summing to 1.
-
-    Args:
-        diameters: d_i > 0, one per species (any unit; repeats allowed).
-        fractions: number fractions x_i >= 0, summing to 1 within 1e-9 (then
-            renormalised to sum exactly 1).
-
-    Raises:
-        ValueError: different lengths, no species, a non-finite or non-positive
-            diameter, a negative fraction, or a sum away from 1 (names the value).
-    """
-    d = np.asarray(diameters, dtype=float).reshape(-1)
-    x = np.asarray(fractions, dtype=float).reshape(-1)
-    if d.size == 0 or d.shape != x.shape:
-        raise ValueError(f"diameters ({d.size}) and fractions ({x.size}) must be non-empty "
-                         "and of the same length")
-    if not np.all(np.isfinite(d) & (d > 0.0)):
-        raise ValueError(f"diameters={d.tolist()}: each must be finite and > 0")
-    if not np.all(np.isfinite(x) & (x >= 0.0)):
-        raise ValueError(f"fractions={x.tolist()}: each must be finite and >= 0")
-    total = float(x.sum())
-    if abs(total - 1.0) > FRACTION_SUM_TOL:
-        raise ValueError(f"fractions sum to {total!r}: number fractions must sum to 1")
-    return d, x / total
 
 
 def mixture_moments(

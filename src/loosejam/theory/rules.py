@@ -23,8 +23,6 @@ Units: lengths in units of d_l; everything dimensionless. Inputs broadcast.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 #: Mono value of the Desmond-Weeks fit.
@@ -80,41 +78,6 @@ def desmond_weeks_phi_rcp(
 # --------------------------------------------------------------------------------------
 # Any size distribution: the same two rules from the distribution's moments.
 # --------------------------------------------------------------------------------------
-
-def size_statistics(
-    diameters: np.ndarray, fractions: np.ndarray | None = None
-) -> tuple[float, float, float]:
-    """(mean, delta, S) of a number distribution of diameters: mean, s.d./mean, skewness.
-
-    Args:
-        diameters: d_i > 0 (any unit), e.g. one per sphere of a packing.
-        fractions: number weights x_i (summing to 1); None weighs every d_i equally.
-
-    Central moments are summed about the mean (no raw-moment cancellation), so a
-    nearly mono set gives delta and S to round-off. S = 0 where delta = 0. Dimensionless
-    apart from the mean (units of d).
-
-    Raises:
-        ValueError: no diameters, a non-positive one, or weights of another length,
-            negative, or not summing to 1 within 1e-9.
-    """
-    d = np.asarray(diameters, dtype=float).reshape(-1)
-    x = np.full(d.size, 1.0 / max(d.size, 1)) if fractions is None else (
-        np.asarray(fractions, dtype=float).reshape(-1))
-    if d.size == 0 or x.shape != d.shape:
-        raise ValueError("size_statistics: need as many weights as diameters (at least 1)")
-    if not np.all(np.isfinite(d) & (d > 0)) or not np.all(np.isfinite(x) & (x >= 0)):
-        raise ValueError("size_statistics: diameters must be > 0 and weights >= 0")
-    if abs(float(x.sum()) - 1.0) > 1e-9:
-        raise ValueError(f"size_statistics: weights sum to {float(x.sum())!r}, not 1")
-    mean = float(x @ d)
-    c = d - mean
-    var = float(x @ c**2)
-    if var <= (1e-15 * mean) ** 2:
-        return mean, 0.0, 0.0
-    sd = math.sqrt(var)
-    return mean, sd / mean, float(x @ c**3) / sd**3
-
 
 def santos_phi_j_moments(
     m1: np.ndarray | float, m2: np.ndarray | float, m3: np.ndarray | float,
