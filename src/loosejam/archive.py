@@ -577,8 +577,9 @@ def verify(config: Mapping[str, Any], n: int = 2, out=sys.stdout) -> int:
     simulation = packing_simulation(config["simulation"])
     with tempfile.TemporaryDirectory(prefix="loosejam-verify-") as tmp:
         for p in chosen:
+            # no per-packing summary lines: the guard's output is its one line
             fresh = run_jam_job(p.size_ratio, p.x_small, p.seed, simulation, p.save_positions,
-                                Path(tmp) / p.path.name, attrs=p.attrs())
+                                Path(tmp) / p.path.name, attrs=p.attrs(), summary=())
             diff = _differences(p.path, fresh)
             if diff:
                 more = f" (+{len(diff) - 3} more)" if len(diff) > 3 else ""
