@@ -73,12 +73,14 @@ def run_polydisperse_job(
 
 
 def write_polydisperse_theory(config: Mapping[str, Any], path: str | Path) -> Path:
-    """The theory of the study (``theory.polydisperse``) -> a small netCDF at ``path``."""
-    from .config import validate_config
+    """The theory of the study (``theory.polydisperse``) -> a small netCDF at ``path``.
+
+    ``config``: the validated config's ``theory`` and ``polydisperse`` sections (the
+    Snakefile validates once; this function does not validate again).
+    """
     from .io import provenance_attrs, write_dataset
     from .theory.polydisperse import polydisperse_theory_dataset
 
-    config = validate_config(config)
     section, theory = config["polydisperse"], config["theory"]
     ds = polydisperse_theory_dataset(
         section["families"], section["polydispersity"], section["closures"],
@@ -120,18 +122,16 @@ def write_polydisperse(
     statistics of ``analysis.polydisperse`` and the theory of ``theory_path``.
 
     A packing whose file is absent has status 3 ("missing") and NaN values. Prints
-    one summary line per point (the table the docs quote). Raises ConfigError for an
-    invalid config.
+    one summary line per point (the table the docs quote). ``config``: the validated
+    config's sections (the Snakefile validates once; this function does not again).
     """
     import numpy as np
     import xarray as xr
 
     from .analysis.polydisperse import polydisperse_statistics
-    from .config import validate_config
     from .io import provenance_attrs, write_dataset
     from .status import STATUS_FLAGS, status_attrs
 
-    config = validate_config(config)
     section = config["polydisperse"]
     families = list(section["families"])
     deltas = [float(d) for d in section["polydispersity"]]
