@@ -3,7 +3,7 @@
 Studies (each prints one line per packing and name=value summary lines):
 
 * ``precision``: the default protocol against itself with each precision knob
-  tightened one notch (pressure floor / 3, fit over the lowest half decade,
+  tightened one notch (pressure floor two rungs lower, / 4.6, fit over the lowest half decade,
   force tolerance / 10, twice the FIRE steps per minimisation) and with one more
   decompression step per decade (a change of the path, reported separately); prints
   the largest per-sample change of phi_J over the precision knobs,
@@ -53,9 +53,23 @@ from . import plain_text
 
 NOTCHES = {
     "base": {},
-    "floor/3": {"pressure_floor": ProtocolSettings().pressure_floor / 3},
+    # two rungs lower: pressure_floor / 10^(2/3) (a factor 4.6), fitting down to it; the
+    # rungs are anchored at the floor, so the window is widened by the same 2/3 decade
+    # to keep the ladder (and the path) of the default down to its floor
+    "floor/4.6": {
+        "pressure_floor": ProtocolSettings().pressure_floor
+        * 10.0 ** (-2.0 / ProtocolSettings().steps_per_decade),
+        "fit_decades": ProtocolSettings().fit_decades
+        + 2.0 / ProtocolSettings().steps_per_decade,
+    },
     "fit_half_decade": {"fit_decades": 0.5},
-    "force_tol/10": {"force_tol": ProtocolSettings().force_tol / 10},
+    # every tolerance that measures the branch (the decompression's, 0 = force_tol);
+    # the quench's (quench_force_tol) defines the prepared state, like quench_phi
+    "force_tol/10": {
+        "force_tol": ProtocolSettings().force_tol / 10,
+        "decompress_force_tol": (ProtocolSettings().decompress_force_tol
+                                 or ProtocolSettings().force_tol) / 10,
+    },
     "max_steps*2": {"max_steps": ProtocolSettings().max_steps * 2},
     "steps_per_decade+1": {"steps_per_decade": ProtocolSettings().steps_per_decade + 1},
 }

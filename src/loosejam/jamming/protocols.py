@@ -81,7 +81,8 @@ class ProtocolSettings:
     ``bisect_tol``. Extrapolation: ``preparation``, ``quench_phi``,
     ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``, and the
     cost levers (commented where they are defined): ``rungs``,
-    ``coarse_steps_per_decade``, ``quench_force_tol``, ``quench_dt_start``.
+    ``coarse_steps_per_decade``, ``quench_force_tol``, ``decompress_force_tol``,
+    ``quench_dt_start``.
     Paper rule: ``strain_step`` (relative change of L_z per step), ``paper_z_target``,
     ``paper_z6_count`` ("any" overlap or "above_h_min", see :func:`uniaxial_to_z`).
     Damped compression (paper_md_*; see :func:`loosejam.jamming.dynamic.compress`):
@@ -133,14 +134,10 @@ class ProtocolSettings:
     dt_factor: float = _DEFAULTS["dt_factor"]
     fire: dict[str, Any] = field(default_factory=lambda: dict(_DEFAULTS["fire"]))
 
-    # Cost levers of the extrapolation (issue #17); see decompress_and_fit. Off by
-    # default, so that the default path stays the one every documented table measured.
-    # The candidate path rungs=True, coarse_steps_per_decade=1, quench_force_tol=1e-3,
-    # max_steps=100000 measured (force evaluations, deterministic): N = 5000 mono
-    # seed 1, 261004 (1 of 14 minimisations capped at 5e4) -> 198364 (0 capped),
-    # phi_J +4.2e-5; N = 2000 mono seed 1 145917 -> 102854 (phi_J -9.9e-5), (0.9, 0.1)
-    # seed 1 183122 -> 80328 (phi_J -5.1e-4). The capped minimisations do converge,
-    # after a longer rearrangement of the contacts that each decompression opens.
+    # Cost levers of the extrapolation (issue #17; see decompress_and_fit), on by
+    # default: together they halve the force evaluations per N = 5000 packing (median
+    # over mono and (0.9, 0.1), seeds 1-5: 114027, no minimisation capped; the
+    # measurements and the rejected levers are in docs/jamming.md, "Cost").
     # coarse_steps_per_decade: pressure rungs per decade above the fit window (0: the
     # same as steps_per_decade; < 1: straight at the window's top, max_dphi permitting);
     # points there only carry the branch to the window.
@@ -150,8 +147,18 @@ class ProtocolSettings:
     # ladder is relative to the last pressure reached and may end with a tiny extra step.
     rungs: bool = _DEFAULTS["rungs"]
     # quench_force_tol: force tolerance of the quench's own minimisation (0: force_tol);
-    # its state only starts the branch, far above the fit window.
+    # its state only starts the branch, far above the fit window. It is part of the
+    # preparation, as quench_phi is: a much shorter quench minimisation ages the packing
+    # less (3e-2 instead of 1e-3 moved phi_J by -1.2e-3 for (0.9, 0.1) seed 1 but by
+    # +3.7e-5 for mono), so the precision notch force_tol/10 leaves it alone.
     quench_force_tol: float = _DEFAULTS["quench_force_tol"]
+    # decompress_force_tol: force tolerance of the decompression's minimisations (0:
+    # force_tol). A state at 1e-3 already has its pressure to ~1e-3 relative, and the
+    # fit needs ~1e-2 for 1e-5 in phi_J (p^(2/3) over a window of ~1e-3 in phi); the
+    # steps from 1e-3 to 1e-7 are mostly a slow rearrangement after each decompression
+    # (N = 5000 mono, one floor step: 3223 steps to 1e-3, 33120 to 1e-7, pressure
+    # changed by 2.5e-4; docs/jamming.md, "Cost").
+    decompress_force_tol: float = _DEFAULTS["decompress_force_tol"]
     # quench_dt_start: FIRE's first time step (t0) in the quench's minimisation (0: the
     # scene's, 0.02; dt_max = 10 dt_start); unless the fire dict fixes dt_start. Off by
     # default: 0.07 cut the quench's evaluations 2.5x (N = 2000) but its inertia
@@ -437,9 +444,18 @@ def _rung_target(s: ProtocolSettings, pressure: float) -> float:
     margin = 10.0 ** (0.5 / fine)  # half a fine rung, in log p
     if pressure > top * margin:
         k = math.ceil(math.log10(pressure / top) * coarse - 0.5) - 1
-        return top * 10.0 ** (max(k, 0) / coarse)
+        return _rung(top * 10.0 ** (max(k, 0) / coarse))
     k = math.ceil(math.log10(pressure / (floor * margin)) * fine) - 1
-    return floor * 10.0 ** (max(k, 0) / fine)
+    return _rung(floor * 10.0 ** (max(k, 0) / fine))
+
+
+def _rung(pressure: float) -> float:
+    """``pressure`` to 12 significant digits.
+
+    A rung reached from another anchor (the precision notch with the floor two rungs
+    lower) then has the same bits, so the two ladders take the same path.
+    """
+    return float(f"{pressure:.12g}")
 
 
 def decompress_and_fit(
@@ -487,7 +503,8 @@ def decompress_and_fit(
         for _attempt in range(7):
             trial = current.copy()
             set_phi(trial, current.phi - dphi)
-            trial_result = driver.minimise(trial, hint)
+            trial_result = driver.minimise(trial, hint,
+                                           force_tol=s.decompress_force_tol or None)
             # A jammed state that ran out of FIRE steps is kept (counted in the
             # reason): its pressure is far more precise than the fit needs (~1 %).
             if driver.jammed(trial_result):

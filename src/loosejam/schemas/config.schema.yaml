@@ -93,14 +93,16 @@ properties:
                       description: FIRE stops at max force < force_tol x mean contact force}
           energy_tol: {type: number, minimum: 0, default: 1.0e-16,
                        description: "Energy per particle (eps) below which a state is unjammed"}
-          max_steps: {type: integer, minimum: 1, default: 50000,
+          max_steps: {type: integer, minimum: 1, default: 100000,
                       description: FIRE iterations allowed per minimisation}
-          rungs: {type: boolean, default: false,
+          rungs: {type: boolean, default: true,
                   description: "extrapolate: aim at fixed pressure rungs ending on the floor (cost lever, docs/jamming.md)"}
-          coarse_steps_per_decade: {type: number, minimum: 0, default: 0.0,
+          coarse_steps_per_decade: {type: number, minimum: 0, default: 1.0,
                                     description: "extrapolate: rungs per decade above the fit window (0: steps_per_decade)"}
-          quench_force_tol: {type: number, minimum: 0, default: 0.0,
+          quench_force_tol: {type: number, minimum: 0, default: 1.0e-3,
                              description: "extrapolate/quench: force_tol of the quench (0: force_tol)"}
+          decompress_force_tol: {type: number, minimum: 0, default: 1.0e-3,
+                                 description: "extrapolate: force_tol of the decompression's minimisations (0: force_tol)"}
           quench_dt_start: {type: number, minimum: 0, default: 0.0,
                             description: "extrapolate/quench: FIRE dt_start of the quench (0: 0.02)"}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
