@@ -354,3 +354,20 @@ def test_prune_removes_only_what_no_current_key_names(origin, tmp_path):
     done = _archive_cmd(clone, "prune")
     assert done.returncode == 0 and "removed 1 stale files; kept 2" in done.stdout
     assert _packings(clone) == kept
+
+
+def test_key_leaves_out_the_settings_its_protocol_never_reads():
+    # Tuning the damped compression (md_*) or the paper rule's knobs must not invalidate
+    # the archived default packings, but must rerun the packings of those protocols.
+    md = {"protocol_settings": {"md_strain_rate": 3.0e-6}}
+    paper = {"protocol_settings": {"strain_step": 1.0e-4, "paper_z_target": 5.5}}
+    assert _key(md) == _key() and _key(paper) == _key()
+    for protocol, changes in (("paper_md_z6", md), ("paper_md_knee", md), ("paper_z6", paper)):
+        base = {"protocol": protocol}
+        changed = {"protocol": protocol, **changes}
+        assert _key(changed) != _key(base), protocol
+    # what the key leaves out is what the packing's settings record leaves out
+    resolved = archive.packing_simulation({"n_particles": 64, "protocol": "extrapolate",
+                                           "law": "hertz", "protocol_settings": {}})
+    assert not any(name.startswith("md_") for name in resolved["protocol_settings"])
+    assert "force_tol" in resolved["protocol_settings"]

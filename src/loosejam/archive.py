@@ -15,7 +15,9 @@ decides the file's content,
     packing file holds; provenance code (who made a file, not what it holds) is out;
 (b) the versions of numpy, scipy, numba and llvmlite (they can change bits);
 (c) the simulation settings that reach the packing: ``n_particles`` and the resolved
-    ``ProtocolSettings`` (protocol, law and every protocol setting, defaults filled);
+    ``ProtocolSettings`` (protocol, law and every setting the protocol reads, defaults
+    filled: the damped compression's ``md_*`` and the paper rule's knobs only for
+    those protocols);
     whether the file keeps positions;
 (d) the (canonical) point (R_r, X_s) and the seed.
 
@@ -314,18 +316,20 @@ def packing_simulation(simulation: Mapping[str, Any]) -> dict[str, Any]:
 
     ``simulation``: the validated config's ``simulation`` section. Returns
     ``{"n_particles", "protocol", "law", "protocol_settings"}`` with every
-    ``ProtocolSettings`` field (defaults filled; ints given for float fields become
-    floats), so equal settings written differently give the same key. This mapping
-    is what the jam job receives. Raises ValueError for an unknown setting.
+    ``ProtocolSettings`` field that the protocol reads (``settings_read``: the
+    damped-compression and paper-rule knobs only for those protocols; defaults filled;
+    ints given for float fields become floats), so equal settings written differently
+    give the same key. This mapping is what the jam job receives. Raises ValueError for
+    an unknown setting.
     """
-    from .jamming.protocols import ProtocolSettings
+    from .jamming.protocols import ProtocolSettings, settings_read
 
     settings = ProtocolSettings.from_mapping(
         {"protocol": simulation["protocol"], "law": simulation["law"],
          **simulation["protocol_settings"]})
     default = ProtocolSettings()
     resolved = {}
-    for name, value in dataclasses.asdict(settings).items():
+    for name, value in settings_read(settings).items():
         if isinstance(getattr(default, name), float) and isinstance(value, int) \
                 and not isinstance(value, bool):
             value = float(value)

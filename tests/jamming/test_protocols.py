@@ -241,7 +241,7 @@ def test_rung_ladder_ends_on_the_floor_and_fits_the_window_rungs(coarse):
     assert visited[-1] == pytest.approx(floor, rel=1e-12)
     window = [v for v in visited if v <= top * 1.0001]
     expected = floor * 10.0 ** (np.arange(3, -1, -1) / 3)
-    np.testing.assert_allclose(window, expected, rtol=1e-12)
+    np.testing.assert_allclose(window, expected, rtol=1e-11)  # rungs have 12 digits
     above = np.array(sorted([top, *[v for v in visited if v > top * 1.0001]], reverse=True))
     spacing = np.log10(above[:-1] / above[1:]) if above.size > 1 else np.array([])
     per_decade = coarse or s.steps_per_decade
@@ -255,6 +255,15 @@ def test_rung_ladder_ends_on_the_floor_and_fits_the_window_rungs(coarse):
         p = protocols._rung_target(s.with_(fit_decades=0.5), p)
         narrow.append(p)
     assert narrow == visited
+    # the floor two rungs lower (the precision notch floor/4.6, window widened to keep the
+    # top) takes the default's ladder bit for bit down to the default's floor, then two
+    # more rungs
+    lower = s.with_(pressure_floor=floor * 10 ** (-2 / 3), fit_decades=s.fit_decades + 2 / 3)
+    deeper, p = [], 2.2e-3
+    while p > lower.pressure_floor * 10 ** (0.5 / s.steps_per_decade):
+        p = protocols._rung_target(lower, p)
+        deeper.append(p)
+    assert deeper[:len(visited)] == visited and len(deeper) == len(visited) + 2
     # a landing a few per cent above a rung is that rung: no tiny extra step to it
     assert protocols._rung_target(s, 1.05 * expected[1]) == pytest.approx(expected[2])
     assert protocols._rung_target(s, 1.05 * floor * 10 ** (1 / 3)) == pytest.approx(floor)
@@ -299,3 +308,34 @@ def test_fit_agrees_with_a_bisection_on_its_own_branch(seed):
         protocols.set_phi(trial, outcome.phi_j + offset)
         driver = protocols.Driver(settings, progress=None)
         assert driver.jammed(driver.minimise(trial, decide=True)) is jammed, offset
+
+
+def test_each_minimisation_takes_the_tolerance_of_its_stage(monkeypatch):
+    # The quench's state, the steps above the fine rungs (they carry the branch) and the
+    # steps onto the fine rungs (the fitted points) each have their own force tolerance;
+    # the precision notch force_tol/10 tightens only the last. Distinct values here, so
+    # that every minimisation's stage can be read off its tolerance.
+    calls, real = [], protocols.Driver.minimise
+
+    def spy(self, state, *args, **kwargs):
+        result = real(self, state, *args, **kwargs)
+        calls.append((kwargs.get("force_tol"), result.pressure))
+        return result
+
+    monkeypatch.setattr(protocols.Driver, "minimise", spy)
+    tols = {"quench_force_tol": 3e-3, "carry_force_tol": 2e-3, "window_force_tol": 5e-4}
+    result = _jam(1.0, 0.0, 1, 64, **tols)
+    assert result.outcome.status == "ok"
+    s = result.settings
+    top = s.pressure_floor * 10.0 ** s.fit_decades
+    used = [t for t, _ in calls]
+    assert used[0] is None  # the start: decided on energy, at force_tol
+    assert used[1] == tols["quench_force_tol"]
+    carry = [p for t, p in calls[2:] if t == tols["carry_force_tol"]]
+    window = [p for t, p in calls[2:] if t == tols["window_force_tol"]]
+    assert len(carry) + len(window) == len(calls) - 2 and carry and len(window) >= 4
+    # a carry step aims above the top fine rung, a window step at or below it (each
+    # lands within a factor 2 of its target)
+    assert min(carry) > top / 2 and max(window) < 2 * top
+    fitted = protocols.fit_points(s, np.array(result.outcome.trace))[:, 1]
+    assert set(fitted) <= set(window)

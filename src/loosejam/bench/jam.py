@@ -63,12 +63,13 @@ NOTCHES = {
         + 2.0 / ProtocolSettings().steps_per_decade,
     },
     "fit_half_decade": {"fit_decades": 0.5},
-    # every tolerance that measures the branch (the decompression's, 0 = force_tol);
-    # the quench's (quench_force_tol) defines the prepared state, like quench_phi
+    # every tolerance of a measured point (window_force_tol, 0 = force_tol); those of
+    # the quench and of the steps above the fine rungs (quench_force_tol,
+    # carry_force_tol) define the branch that is measured, like quench_phi
     "force_tol/10": {
         "force_tol": ProtocolSettings().force_tol / 10,
-        "decompress_force_tol": (ProtocolSettings().decompress_force_tol
-                                 or ProtocolSettings().force_tol) / 10,
+        "window_force_tol": (ProtocolSettings().window_force_tol
+                             or ProtocolSettings().force_tol) / 10,
     },
     "max_steps*2": {"max_steps": ProtocolSettings().max_steps * 2},
     "steps_per_decade+1": {"steps_per_decade": ProtocolSettings().steps_per_decade + 1},

@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -24,7 +24,7 @@ from ..dem import State
 from ..status import STATUS_FLAGS, status_attrs
 from ..theory.distributions import size_statistics
 from .packing import Composition, check_sizes, composition, initial_state
-from .protocols import STDERR, Outcome, ProtocolSettings, run_protocol
+from .protocols import STDERR, Outcome, ProtocolSettings, run_protocol, settings_read
 
 
 @dataclass
@@ -129,7 +129,7 @@ def jam_dataset(result: JamResult, save_positions: bool = False) -> xr.Dataset:
     ds.attrs.update({
         "protocol": s.protocol, "law": s.law, "n_particles": result.comp.n_particles,
         "n_large": result.comp.n_large, "minimisations": result.minimisations,
-        "settings_json": json.dumps(asdict(s), sort_keys=True, default=str),
+        "settings_json": json.dumps(settings_read(s), sort_keys=True, default=str),
     })
     return ds
 

@@ -53,6 +53,11 @@ PROTOCOLS = ("extrapolate", "bisect", "paper_z6", "paper_md_z6", "paper_md_knee"
 #: the damped-dynamics protocols (one compression gives both stopping values).
 MD_PROTOCOLS = ("paper_md_z6", "paper_md_knee")
 PREPARATIONS = ("quench", "compress")
+#: settings that only some protocols read (``md_*``: the damped compression's): the
+#: packing's key and settings record leave them out for the others, so tuning the paper
+#: rules never invalidates the archived default packings.
+_READ_ONLY_BY = {"strain_step": ("paper_z6",), "paper_z6_count": ("paper_z6",),
+                 "paper_z_target": ("paper_z6", *MD_PROTOCOLS)}
 
 
 #: Every field's default, read from the config schema (its one definition).
@@ -81,8 +86,8 @@ class ProtocolSettings:
     ``bisect_tol``. Extrapolation: ``preparation``, ``quench_phi``,
     ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``, and the
     cost levers (commented where they are defined): ``rungs``,
-    ``coarse_steps_per_decade``, ``quench_force_tol``, ``decompress_force_tol``,
-    ``quench_dt_start``.
+    ``coarse_steps_per_decade``, ``quench_force_tol``, ``carry_force_tol``,
+    ``window_force_tol``, ``quench_dt_start``.
     Paper rule: ``strain_step`` (relative change of L_z per step), ``paper_z_target``,
     ``paper_z6_count`` ("any" overlap or "above_h_min", see :func:`uniaxial_to_z`).
     Damped compression (paper_md_*; see :func:`loosejam.jamming.dynamic.compress`):
@@ -152,13 +157,17 @@ class ProtocolSettings:
     # less (3e-2 instead of 1e-3 moved phi_J by -1.2e-3 for (0.9, 0.1) seed 1 but by
     # +3.7e-5 for mono), so the precision notch force_tol/10 leaves it alone.
     quench_force_tol: float = _DEFAULTS["quench_force_tol"]
-    # decompress_force_tol: force tolerance of the decompression's minimisations (0:
-    # force_tol). A state at 1e-3 already has its pressure to ~1e-3 relative, and the
-    # fit needs ~1e-2 for 1e-5 in phi_J (p^(2/3) over a window of ~1e-3 in phi); the
+    # carry_force_tol, window_force_tol: force tolerances (0: force_tol) of the
+    # decompression steps above the fine rungs (they carry the branch down, part of the
+    # preparation like the quench: 1e-3 instead of 1e-4 there moves phi_J by up to 1e-4
+    # per sample) and of the steps onto the fine rungs (the measured points; 1e-3 ->
+    # 1e-4 moves it by < 1e-5, the precision notch force_tol/10). A state at 1e-3 has
+    # its pressure to ~1e-3 relative where the fit needs ~1e-2 for 1e-5 in phi_J; the
     # steps from 1e-3 to 1e-7 are mostly a slow rearrangement after each decompression
     # (N = 5000 mono, one floor step: 3223 steps to 1e-3, 33120 to 1e-7, pressure
     # changed by 2.5e-4; docs/jamming.md, "Cost").
-    decompress_force_tol: float = _DEFAULTS["decompress_force_tol"]
+    carry_force_tol: float = _DEFAULTS["carry_force_tol"]
+    window_force_tol: float = _DEFAULTS["window_force_tol"]
     # quench_dt_start: FIRE's first time step (t0) in the quench's minimisation (0: the
     # scene's, 0.02; dt_max = 10 dt_start); unless the fire dict fixes dt_start. Off by
     # default: 0.07 cut the quench's evaluations 2.5x (N = 2000) but its inertia
@@ -206,6 +215,24 @@ class ProtocolSettings:
         """
         alpha = self.force_exponent
         return alpha * mean_force ** ((alpha - 1.0) / alpha)
+
+
+def settings_read(settings: ProtocolSettings) -> dict[str, Any]:
+    """The fields of ``settings`` (name -> value) that its protocol reads.
+
+    All fields but the ``md_*`` ones (read by ``paper_md_z6``/``paper_md_knee`` only) and
+    the paper rule's ``strain_step``, ``paper_z6_count``, ``paper_z_target`` for the
+    protocols that do not read them. What a packing's key hashes and its file records.
+    """
+    out = {}
+    for name, value in asdict(settings).items():
+        if name.startswith("md_"):
+            readers = MD_PROTOCOLS
+        else:
+            readers = _READ_ONLY_BY.get(name, PROTOCOLS)
+        if settings.protocol in readers:
+            out[name] = value
+    return out
 
 
 class _Stderr:
@@ -425,6 +452,21 @@ def _window_rungs(s: ProtocolSettings) -> int:
     return math.floor(s.steps_per_decade * s.fit_decades + 1e-9)
 
 
+def _fine_top(s: ProtocolSettings) -> float:
+    """The highest target pressure (eps/d_l^3) of a measured point, for the tolerances.
+
+    With ``rungs``: the top fine rung floor * 10^(max(k_fit, steps_per_decade) /
+    steps_per_decade) (:func:`_rung_target`; the same for every fit_decades <= 1),
+    with a relative margin of 1e-9 for round-off; else the fit window's top
+    floor * 10^fit_decades (with the margin of :func:`fit_points`).
+    """
+    floor = s.law_pressure_floor
+    if s.rungs:
+        k_top = max(_window_rungs(s), s.steps_per_decade)
+        return floor * 10.0 ** (k_top / s.steps_per_decade) * (1.0 + 1e-9)
+    return floor * 10.0**s.fit_decades * 1.0001
+
+
 def _rung_target(s: ProtocolSettings, pressure: float) -> float:
     """The next pressure to aim at from ``pressure`` (eps/d_l^3), for ``rungs``.
 
@@ -484,6 +526,7 @@ def decompress_and_fit(
     floor = s.law_pressure_floor
     # there: within half a rung of the floor (rungs), else within 10 % of it
     done = 10.0 ** (0.5 / s.steps_per_decade) * floor if s.rungs else 1.1 * floor
+    fine_top = _fine_top(s)
     while current_result.pressure > done:
         if s.rungs:
             target = _rung_target(s, current_result.pressure)
@@ -500,11 +543,11 @@ def decompress_and_fit(
             slope = y_now / 0.01  # first step: assume phi_J about 0.01 below
         dphi = min((y_now - y_target) / slope, s.max_dphi)
         hint = current_result.mean_contact_force * target / current_result.pressure
+        tol = (s.window_force_tol if target <= fine_top else s.carry_force_tol) or None
         for _attempt in range(7):
             trial = current.copy()
             set_phi(trial, current.phi - dphi)
-            trial_result = driver.minimise(trial, hint,
-                                           force_tol=s.decompress_force_tol or None)
+            trial_result = driver.minimise(trial, hint, force_tol=tol)
             # A jammed state that ran out of FIRE steps is kept (counted in the
             # reason): its pressure is far more precise than the fit needs (~1 %).
             if driver.jammed(trial_result):

@@ -101,8 +101,10 @@ properties:
                                     description: "extrapolate: rungs per decade above the fit window (0: steps_per_decade)"}
           quench_force_tol: {type: number, minimum: 0, default: 1.0e-3,
                              description: "extrapolate/quench: force_tol of the quench (0: force_tol)"}
-          decompress_force_tol: {type: number, minimum: 0, default: 1.0e-3,
-                                 description: "extrapolate: force_tol of the decompression's minimisations (0: force_tol)"}
+          carry_force_tol: {type: number, minimum: 0, default: 1.0e-3,
+                            description: "extrapolate: force_tol of the decompression steps above the fine rungs (0: force_tol)"}
+          window_force_tol: {type: number, minimum: 0, default: 1.0e-3,
+                             description: "extrapolate: force_tol of the steps onto the fine rungs, the fitted points (0: force_tol)"}
           quench_dt_start: {type: number, minimum: 0, default: 0.0,
                             description: "extrapolate/quench: FIRE dt_start of the quench (0: 0.02)"}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,
