@@ -164,3 +164,30 @@ def test_quick_start_has_two_one_line_commands_with_one_install():
 
 def test_readme_test_command_is_what_ci_runs():
     assert quick_start_commands()[1] == ci_command()
+
+
+def _short(value: float, digits: int = 1) -> str:
+    """A number as the README writes it: -3.115e-04 -> '-3.1e-4'."""
+    mantissa, exponent = f"{value:.{digits}e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def test_readme_verdict_quotes_the_committed_valley_table():
+    # The verdict's numbers are the committed run's (figures/valley.csv, written by the
+    # workflow): a regenerated table with a README left behind fails here.
+    header = [line for line in (ROOT / "figures" / "valley.csv").read_text().splitlines()
+              if line.startswith("#")]
+    valley = next(line for line in header if line.startswith("# valley:"))
+    scatter = next(line for line in header if line.startswith("# measured per-seed"))
+    m = re.search(r"min Delta = (\S+) \+- (\S+) \(SE, (\d+) seeds\) at R_r = (\S+), "
+                  r"X_s = (\S+?): .*Welch p = ([\d.]+)\); (\d+) of (\d+) binary points", valley)
+    assert m, valley
+    verdict = README.read_text().split("## Verdict", 1)[1].split("\n## ", 1)[0]
+    flat = " ".join(verdict.split())
+    expected = [f"{_short(float(m[1]))} +- {_short(float(m[2]))} (SE)",
+                f"(R_r, X_s) = ({float(m[4]):g}, {float(m[5]):g})", f"p = {m[6]}",
+                f"{m[7]} of the {m[8]} points"]
+    s = re.search(r"\(pooled\) = (\S+) \(mono phi_J = (\S+)\)", scatter)
+    expected += [f"{_short(float(s[1]))}", f"mono phi_J = {s[2]}"]
+    for text in expected:
+        assert text in flat, f"README verdict lacks {text!r} (figures/valley.csv: {valley})"
