@@ -39,6 +39,7 @@ dependencies:
   - ruff>=0.4
   - compliance-checker>=5.1
   - packaging>=23.0
+  - pytest-xdist>=3.5
   - pip:
       - -r ../requirements.lock
       - -e ..
