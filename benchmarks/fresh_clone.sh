@@ -22,8 +22,9 @@ pip install -q -r requirements.lock >/dev/null 2>&1 && pip install -q --no-deps 
 echo "install_wall_s=$(( $(date +%s) - start ))"
 export NUMBA_CACHE_DIR="$clone/.numba_cache"
 
-jobs_of() {  # the job count of one rule in a dry run's summary table (0 if absent)
-  awk -v rule="$1" '$1 == rule && $2 ~ /^[0-9]+$/ {print $2; found=1} END {if (!found) print 0}'
+jobs_of() {  # the job count of one rule in a dry run's summary table (0 if absent;
+  # Snakemake prints the table twice: the first one counts)
+  awk -v rule="$1" '$1 == rule && $2 ~ /^[0-9]+$/ {print $2; found=1; exit} END {if (!found) print 0}'
 }
 snakemake -n --quiet rules > "$work/dry.txt" 2>&1 || { cat "$work/dry.txt"; exit 1; }
 echo "dry_run_jam_jobs=$(jobs_of jam < "$work/dry.txt")"
