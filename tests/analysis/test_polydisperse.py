@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from loosejam.analysis.polydisperse import polydisperse_statistics
+from loosejam.analysis.polydisperse import MONO_POLYDISPERSITY, polydisperse_statistics
 from loosejam.theory import phi_rcp_distribution, rules_for_distribution
+from loosejam.theory.distributions import size_statistics
 from loosejam.theory.polydisperse import polydisperse_theory_dataset
 
 
@@ -63,6 +64,25 @@ def test_packings_not_ok_are_left_out():
     assert float(ds.phi_j_mean[1, 2]) == pytest.approx(0.66, rel=1e-14)
     with pytest.raises(ValueError, match="mono"):
         polydisperse_statistics(_packings(phi).sel(polydispersity=[0.1, 0.2]))
+
+
+def test_the_skewness_of_one_size_is_zero_not_round_off():
+    # the mono packings' diameters differ by ~1e-16: their sample skewness reads -1, 0, 1
+    ds = _packings(np.full((2, 3, 4), 0.64))
+    ds["realised_polydispersity"][:, 0] = [2.3e-15, 3.4e-15, 0.0, 2.1e-15]
+    ds["realised_skewness"][:, 0] = [1.0, 1.0, 0.0, -1.0]
+    ds["realised_polydispersity"][:, 1:] = 0.1
+    ds["realised_skewness"][:, 1:] = 0.3
+    out = polydisperse_statistics(ds)
+    assert np.all(out.realised_skewness.sel(polydispersity=0.0) == 0.0)
+    assert np.all(out.realised_skewness_mean.sel(polydispersity=0.0) == 0.0)
+    assert np.all(out.realised_skewness_mean.sel(polydispersity=[0.1, 0.2]) == 0.3)
+    assert out.realised_skewness.dims == ("family", "polydispersity", "seed")
+    # what the packings store: one size in float64 gives round-off, not zero
+    diameters = np.ones(5000)
+    diameters[:3] = np.nextafter(1.0, 2.0)
+    _, delta, skew = size_statistics(diameters)
+    assert 0.0 < delta < MONO_POLYDISPERSITY and abs(skew) > 1.0
 
 
 def test_theory_dataset_is_the_package_theory():

@@ -9,6 +9,9 @@ differences phi_J(delta, seed)/phi_J(0, seed) - 1, which is the right one here
 because every delta of a seed starts from the same random positions (quantile sizes,
 the seed's first draw). ``below_mono_2se`` flags a point whose Delta lies below zero
 by more than 2 paired SE: the paper's conjecture of looser polydisperse packings.
+The skewness of a diameter set whose s.d./mean is round-off (below
+``MONO_POLYDISPERSITY``) is a ratio of round-off terms (it reads -1, 0 or 1 for the
+mono packings); it is set to 0, the limit of every family as delta -> 0.
 
 Units: all dimensionless.
 """
@@ -20,6 +23,8 @@ import xarray as xr
 
 #: status value of a packing that converged (loosejam.jamming.STATUS_FLAGS["ok"]).
 STATUS_OK = 0
+#: s.d./mean below which a packing's diameters count as one size (round-off only).
+MONO_POLYDISPERSITY = 1e-9
 
 
 def polydisperse_statistics(per_packing: xr.Dataset) -> xr.Dataset:
@@ -33,7 +38,8 @@ def polydisperse_statistics(per_packing: xr.Dataset) -> xr.Dataset:
     Returns:
         A copy with ``n_ok``, ``phi_j_mean``, ``phi_j_sd``, ``phi_j_sem``,
         ``phi_j_minus_mono``, ``delta``, ``delta_err``, ``delta_err_paired``,
-        ``below_mono_2se``, ``realised_polydispersity_mean``, ``realised_skewness_mean``.
+        ``below_mono_2se``, ``realised_polydispersity_mean``, ``realised_skewness_mean``;
+        ``realised_skewness`` is 0 where the diameters are one size (module docstring).
 
     Raises:
         ValueError: no polydispersity 0 in the coordinate.
@@ -64,5 +70,8 @@ def polydisperse_statistics(per_packing: xr.Dataset) -> xr.Dataset:
     for name in ("delta_err", "delta_err_paired", "below_mono_2se"):
         ds[name] = ds[name].transpose(*ds.phi_j_mean.dims)
     ds["realised_polydispersity_mean"] = ds.realised_polydispersity.mean("seed")
+    one_size = ds.realised_polydispersity < MONO_POLYDISPERSITY
+    ds["realised_skewness"] = xr.where(one_size, 0.0, ds.realised_skewness).transpose(
+        *ds.realised_skewness.dims).assign_attrs(ds.realised_skewness.attrs)
     ds["realised_skewness_mean"] = ds.realised_skewness.mean("seed")
     return ds
