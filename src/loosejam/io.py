@@ -261,14 +261,23 @@ def source_hash(extra: tuple[str, ...] = ()) -> str:
 
 
 def git_commit(path: str | os.PathLike[str] = ".") -> str:
-    """The commit of the working tree at ``path`` ("+dirty" if modified), or "unknown"."""
+    """The commit of the working tree at ``path`` ("+dirty" if modified), or "unknown".
+
+    Modified files under ``results/`` and ``figures/`` do not count: they are the
+    workflow's own outputs, which a run rewrites before its later jobs record this.
+    """
     try:
         commit = subprocess.run(
             ["git", "rev-parse", "HEAD"], cwd=path, capture_output=True, text=True, check=True
         ).stdout.strip()
+        top = subprocess.run(
+            ["git", "rev-parse", "--show-toplevel"], cwd=path, capture_output=True,
+            text=True, check=True,
+        ).stdout.strip()
         dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
-            cwd=path, capture_output=True, text=True, check=True,
+            ["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
+             ":(exclude)results", ":(exclude)figures"],
+            cwd=top, capture_output=True, text=True, check=True,
         ).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
