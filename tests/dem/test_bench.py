@@ -46,6 +46,31 @@ def test_main_prints_the_contract_lines(capsys):
                  "damped_dynamics_ns_per_particle_step"):
         assert float(values[name]) > 0.0, name
     assert lines[-1].startswith("ns_per_particle_step=") and float(lines[-1].split("=")[1]) > 0
+    assert float(values["rebuild_ns_per_particle"]) > 0.0
+    assert values["diameters"] == "halves(1.0,0.85)"
+
+
+def test_main_takes_a_size_distribution_and_refuses_an_unsupported_one(capsys):
+    import pytest
+
+    from loosejam.jamming.packing import diameters_for
+    bench.main(["--n", "300", "--steps", "20", "--repeats", "1",
+                "--distribution", "lognormal", "--polydispersity", "0.3"])
+    lines = capsys.readouterr().out.splitlines()
+    values = dict(line.split("=", 1) for line in lines if " " not in line)
+    d_max = diameters_for(300, 0, distribution="lognormal", polydispersity=0.3).max()
+    assert values["diameters"] == f"lognormal(delta=0.3,quantiles,d_max={d_max:.3f})"
+    assert 1.5 < d_max < 3.5
+    assert lines[-1].startswith("ns_per_particle_step=")
+    # the same packing state the jam job would start from: the sizes of diameters_for
+    state = bench.standard_state(300, 0.66, diameters_for(300, 0, distribution="lognormal",
+                                                          polydispersity=0.3))
+    assert np.isclose(state.diameters.mean(), 1.0) and state.diameters.max() == d_max
+    for bad in (["--distribution", "lognormal"], ["--distribution", "lognormal",
+                                                   "--polydispersity", "0.6"]):
+        with pytest.raises(SystemExit) as err:
+            bench.main(["--n", "300", "--steps", "20", *bad])
+        assert err.value.code == 2
 
 
 def test_engine_package_holds_no_benchmark():

@@ -6,13 +6,17 @@ Standard system (the issue's): N = 5000 spheres, diameters 1.0 (first half) and 
 skin 0.2, FIRE 2.0 for 2000 iterations with tolerances 0, dt_start 0.02, dt_max 0.2.
 Each figure is the median over ``--repeats`` (3) runs of the CPU time of this thread
 (``time.thread_time``; the kernels are serial), divided by N x steps; compilation is
-excluded (a short warm-up run first).
+excluded (a short warm-up run first). ``--distribution F --polydispersity D`` replaces
+the two halves by the N quantile diameters of family F (mean 1; those of a packing,
+``loosejam.jamming.packing.diameters_for``): the cell side follows the largest pair
+diameter, so this measures what a wide size distribution costs.
 
 Lines: the system; the scene kernel's and the hand-written kernel's figures (timed
 interleaved) and the ratio scene / hand-written; with ``--scaling`` one line per N
 (1000 ... 100000) with its figure, rebuilds per 1000 steps and the cost of one
 rebuild (ns per particle), then
-``scaling_max_over_min``; ``rebuilds_per_1000_steps``;
+``scaling_max_over_min``; ``rebuilds_per_1000_steps``; ``rebuild_ns_per_particle``
+(one neighbour-list build);
 ``dynamics_ns_per_particle_step`` (velocity Verlet, no effect),
 ``damped_dynamics_ns_per_particle_step`` (with viscous damping) on the line before
 the last and, last, ``ns_per_particle_step`` (FIRE).
@@ -37,9 +41,11 @@ from loosejam.dem.state import State, random_state
 SEED = 20250722
 
 
-def standard_state(n: int, phi: float) -> State:
-    """The benchmark start: halves of diameters 1.0 and 0.85, uniform positions."""
-    d = np.r_[np.full(n // 2, 1.0), np.full(n - n // 2, 0.85)]
+def standard_state(n: int, phi: float, diameters: np.ndarray | None = None) -> State:
+    """The benchmark start: halves of diameters 1.0 and 0.85 (or ``diameters``), uniform
+    positions from the benchmark's seed."""
+    d = np.r_[np.full(n // 2, 1.0), np.full(n - n // 2, 0.85)] if diameters is None \
+        else np.asarray(diameters, dtype=float)
     return random_state(d, phi, SEED)
 
 
@@ -134,18 +140,35 @@ def main(argv: Sequence[str] | None = None) -> None:
     )
     p.add_argument("--scaling", action="store_true", help="N = 1e3 ... 1e5")
     p.add_argument("--scaling-steps", type=int, default=None, help="default: --steps")
+    p.add_argument("--distribution", default=None,
+                   help="size family (lognormal, gamma, uniform, powerlaw) instead of the "
+                        "two halves: N quantile diameters of mean 1, as a packing has them")
+    p.add_argument("--polydispersity", type=float, default=None,
+                   help="delta = s.d./mean of --distribution")
     args = p.parse_args(argv)
     if args.n < 2 or args.steps < 1 or args.repeats < 1:
         p.error("--n >= 2, --steps >= 1 and --repeats >= 1 are required")
     if not 0.0 < args.phi < 1.0 or args.skin <= 0.0:
         p.error("--phi must be in (0, 1) and --skin > 0")
 
-    start = standard_state(args.n, args.phi)
+    if (args.distribution is None) != (args.polydispersity is None):
+        p.error("--distribution and --polydispersity go together")
+    sizes, label = None, "halves(1.0,0.85)"
+    if args.distribution is not None:
+        from loosejam.jamming.packing import diameters_for
+        try:
+            sizes = diameters_for(args.n, 0, distribution=args.distribution,
+                                  polydispersity=args.polydispersity)
+        except ValueError as err:
+            p.error(str(err))
+        label = (f"{args.distribution}(delta={args.polydispersity:g},quantiles,"
+                 f"d_max={sizes.max():.3f})")
+    start = standard_state(args.n, args.phi, sizes)
     scene = _fire_scene(args.skin)
     print(f"n={args.n}")
     print(f"phi={args.phi}")
     print(f"box_side={start.box[0]:.6f}")
-    print("diameters=halves(1.0,0.85)")
+    print(f"diameters={label}")
     print(f"seed={SEED}")
     print(f"steps={args.steps}")
     print(f"skin={args.skin}")
@@ -174,6 +197,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     ns_fire, rebuilds = time_fire(start, scene, args.steps, args.repeats)
     print(f"rebuilds={rebuilds}")
     print(f"rebuilds_per_1000_steps={1000 * rebuilds / args.steps:.1f}")
+    print(f"rebuild_ns_per_particle={time_rebuild(start, args.skin, args.repeats):.0f}")
     plain = Scene.from_config({"law": "hertz", "skin": args.skin})
     damped = Scene.from_config(
         {"law": "hertz", "skin": args.skin, "effects": [{"name": "viscous_damping", "gamma": 1.0}]}
