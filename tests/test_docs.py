@@ -29,9 +29,8 @@ REPO_PREFIXES = (
 GENERATED = (
     "results/theory.nc",
     "results/packings/*",
-    "results/logs/figures.log",
+    "results/logs/*.log",  # every rule's log (Snakefile, rules/*.smk)
     "results/logs/jam/*",
-    "results/logs/progress.log",
     "results/robustness/*",
     "results/polydisperse/*",
     "results/benchmarks/*",
