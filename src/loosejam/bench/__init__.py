@@ -5,7 +5,9 @@
 * ``theory``: CPU seconds of one phi_RCP solve on an n x n grid
   (``loosejam.bench.theory``);
 * ``jam``: the jamming protocols' studies ``precision``, ``compare``, ``cost``,
-  ``physics`` (``loosejam.bench.jam``).
+  ``physics``, ``evals`` (``loosejam.bench.jam``);
+* ``md``: the damped compression (``paper_md_*``) against its strain rate, contact
+  threshold and knee fraction (``loosejam.bench.md``).
 
 Each module exposes ``main(argv)`` and prints ``name=value`` lines on stdout (the
 last line is the headline figure); progress goes to stderr. The library never
@@ -23,6 +25,7 @@ BENCHMARKS: dict[str, str] = {
     "dem": "loosejam.bench.dem",
     "theory": "loosejam.bench.theory",
     "jam": "loosejam.bench.jam",
+    "md": "loosejam.bench.md",
 }
 
 

@@ -133,25 +133,40 @@ def _run(point, seed, n, values):
     return result
 
 
+def cached_json(cache, record: dict, compute) -> dict:
+    """``compute()`` (a JSON-able dict), or the one stored in folder ``cache`` for the same
+    ``record`` (start, settings, engine sources); a new result is stored atomically.
+
+    ``cache`` None: always compute, store nothing. The file is ``<sha256(record)>.json``
+    holding {"packing": record, "sample": result}: a killed run leaves no half-written
+    entry, and a changed source hash or setting is a new key (rerun, not reused).
+    """
+    if cache is None:
+        return compute()
+    key = hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()[:20]
+    path = Path(cache) / f"{key}.json"
+    if path.exists():
+        return json.loads(path.read_text())["sample"]
+    result = compute()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_suffix(f".{os.getpid()}.tmp")
+    partial.write_text(json.dumps({"packing": record, "sample": result}, indent=1))
+    os.replace(partial, path)
+    return result
+
+
 def _sample(point, seed, n, values, cache=None, source="") -> Sample:
     """One packing's Sample; with ``cache`` (a folder) read it from there if a run of the
     same start, settings and engine sources (``source``) is stored, else run and store it."""
-    if cache is not None:
-        record = {"size_ratio": point[0], "x_small": point[1], "seed": seed, "n_particles": n,
-                  "settings": values, "source": source}
-        key = hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()[:20]
-        path = Path(cache) / f"{key}.json"
-        if path.exists():
-            return Sample(**json.loads(path.read_text())["sample"])
-    result = _jam(point, seed, n, values)
-    sample = Sample(result.outcome.phi_j, result.force_evaluations, result.cpu_seconds,
-                    _line(point, seed, values, result))
-    if cache is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        partial = path.with_suffix(f".{os.getpid()}.tmp")
-        partial.write_text(json.dumps({"packing": record, "sample": asdict(sample)}, indent=1))
-        os.replace(partial, path)  # a killed run leaves no half-written entry
-    return sample
+    record = {"size_ratio": point[0], "x_small": point[1], "seed": seed, "n_particles": n,
+              "settings": values, "source": source}
+
+    def compute() -> dict:
+        result = _jam(point, seed, n, values)
+        return asdict(Sample(result.outcome.phi_j, result.force_evaluations,
+                             result.cpu_seconds, _line(point, seed, values, result)))
+
+    return Sample(**cached_json(cache, record, compute))
 
 
 def precision(points, seeds, n) -> None:
