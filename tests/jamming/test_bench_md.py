@@ -47,6 +47,10 @@ def test_record_is_the_protocols_stops_and_cache_resumes(tmp_path, monkeypatch, 
     # the stop's probe: Z = 6 reached there, with a positive pressure and overlap
     assert record["p_z6"] > 0 and 0 < record["h_z6"] < 0.05
     assert len(list(tmp_path.glob("*.json"))) == 1
+    # the probes only measure: a compression without them has the same naive curve
+    naive = bench.naive_record(point, 1, 128, rate, FAST)
+    assert naive["naive_z6"] == record["naive_z6"] and naive["evals"] < record["evals"]
+    assert naive["p_naive_z6"] > record["p_z6"]  # the moving state's viscous stress
     monkeypatch.setattr(bench, "compression_record", lambda *a: pytest.fail("not cached"))
     assert bench._run_one(point, 1, 128, rate, FAST, tmp_path, "src") == record
     # another engine source is another compression

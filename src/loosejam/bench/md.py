@@ -25,7 +25,10 @@ Options: ``--n`` (default 1000), ``--seeds`` (default 1,2,3), ``--points`` ("mon
 and/or "Rr:Xs", default mono,0.9:0.1), ``--rates`` (1/t0, default 1e-4,3e-5,1e-5),
 ``--jobs`` (compressions in parallel processes), ``--cache DIR`` (resumable: finished
 compressions are stored there as JSON and not rerun), ``--set KEY=VALUE`` (another
-ProtocolSettings field for every compression, e.g. ``md_relax_max_steps=40000``).
+ProtocolSettings field for every compression, e.g. ``md_relax_max_steps=40000``),
+``--naive`` (the naive count only, no probes: ``naive_z6``, ``naive_knee`` and the
+moving state's pressure ``p_naive_z6``, the unconverged settings; cheap, ~1e4 steps at
+rate 1e-4; ``rate_change_slowest`` is then of the naive stops).
 Units: d_l, eps, m = 1; t0 = sqrt(m d_l^2/eps).
 """
 
@@ -42,7 +45,7 @@ import numpy as np
 
 from ..config import parse_overrides
 from ..io import source_hash
-from ..jamming.dynamic import crossing_phi, knee_phi, md_outcomes, overlaps
+from ..jamming.dynamic import compress, crossing_phi, knee_phi, md_outcomes, overlaps
 from ..jamming.packing import composition, initial_state, set_phi
 from ..jamming.protocols import Driver, ProtocolSettings
 from . import plain_text
@@ -51,6 +54,8 @@ from .jam import _points, _sd, cached_json
 #: the stops summarised (relaxed and naive count, threshold variants).
 STOPS = ("z6", "knee", "naive_z6", "naive_knee", "z6_h/10", "z6_h*10", "knee_h/10",
          "knee_h*10")
+#: the stops of ``--naive`` runs (no probes).
+NAIVE_STOPS = ("naive_z6", "naive_knee")
 #: the factors of the contact threshold h_min recounted on the same probes.
 THRESHOLD_FACTORS = {"h/10": 0.1, "h*10": 10.0}
 
@@ -103,6 +108,31 @@ def compression_record(point, seed: int, n: int, rate: float, values: dict) -> d
     return record
 
 
+def naive_record(point, seed: int, n: int, rate: float, values: dict) -> dict:
+    """The naive count's stops of one compression without probes (the unconverged
+    settings: Z = every pair with any overlap in the moving state); the same start as
+    :func:`compression_record`. Also the moving state's pressure at the naive Z = 6
+    sample. Raises ValueError for bad settings."""
+    s = ProtocolSettings(**{**values, "protocol": "paper_md_z6", "md_strain_rate": rate})
+    start = time.process_time()
+    state = initial_state(composition(n, point[0], point[1]), seed, s.phi_start)
+    set_phi(state, s.phi_start)
+    driver = Driver(s, f" Rr={point[0]} Xs={point[1]} seed={seed} rate={rate:g}", sys.stderr)
+    driver.minimise(state, decide=True)
+    trace = compress(state, law=s.law, skin=s.skin, rate=rate, dt=s.md_dt, gamma=s.md_gamma,
+                     chunk_strain=s.md_chunk_strain, sample_dphi=s.md_sample_dphi,
+                     z_target=s.paper_z_target, knee_fraction=s.md_knee_fraction,
+                     phi_max=s.md_phi_max, max_force_evaluations=s.max_force_evaluations,
+                     naive_only=True)
+    z6 = trace.z6("naive")
+    at = next((smp for smp in trace.samples if smp.phi >= z6), None) if math.isfinite(z6) \
+        else None
+    return {"naive_z6": z6, "naive_knee": trace.knee("naive"),
+            "p_naive_z6": at.pressure_moving if at else math.nan,
+            "evals": driver.force_evaluations + trace.force_evaluations,
+            "cpu": time.process_time() - start}
+
+
 def _format(point, seed, rate, record) -> str:
     def num(key):
         value = record[key]
@@ -118,11 +148,12 @@ def _format(point, seed, rate, record) -> str:
             + " ".join(num(k) for k in record))
 
 
-def _run_one(point, seed, n, rate, values, cache, source) -> dict:
+def _run_one(point, seed, n, rate, values, cache, source, naive=False) -> dict:
     record = {"size_ratio": point[0], "x_small": point[1], "seed": seed, "n_particles": n,
-              "md_strain_rate": rate, "settings": values, "source": source, "study": "md"}
-    return cached_json(cache, record,
-                       lambda: compression_record(point, seed, n, rate, values))
+              "md_strain_rate": rate, "settings": values, "source": source,
+              "study": "md_naive" if naive else "md"}
+    compute = naive_record if naive else compression_record
+    return cached_json(cache, record, lambda: compute(point, seed, n, rate, values))
 
 
 def _mean_se(values: list[float]) -> tuple[float, float, float]:
@@ -133,18 +164,19 @@ def _mean_se(values: list[float]) -> tuple[float, float, float]:
     return float(a.mean()), sd / math.sqrt(a.size), sd
 
 
-def summarise(records: dict, points, seeds, rates) -> float:
-    """Print the ``mean``, ``delta`` and ``rate_step`` lines; return rate_change_slowest."""
+def summarise(records: dict, points, seeds, rates, stops=STOPS) -> float:
+    """Print the ``mean``, ``delta`` and ``rate_step`` lines of ``stops``; return
+    rate_change_slowest over the first two stops (z6 and knee of the count used)."""
     for point in points:
         for rate in rates:
-            for stop in STOPS:
+            for stop in stops:
                 m, se, sd = _mean_se([records[point, s, rate][stop] for s in seeds])
                 print(f"mean Rr={point[0]:.4f} Xs={point[1]:.4f} rate={rate:g} stop={stop}: "
                       f"phi={m:.5f} se={se:.1e} sd={sd:.1e} seeds={len(seeds)}")
     mono = (1.0, 0.0)
     if mono in points:
         for rate in rates:
-            for stop in STOPS:
+            for stop in stops:
                 for point in points:
                     if point == mono:
                         continue
@@ -156,19 +188,19 @@ def summarise(records: dict, points, seeds, rates) -> float:
     ordered = sorted(rates, reverse=True)  # fastest first
     worst = math.nan
     for point in points:
-        for stop in STOPS:
+        for stop in stops:
             for fast, slow in itertools.pairwise(ordered):
                 d = [records[point, s, slow][stop] - records[point, s, fast][stop]
                      for s in seeds]
                 m, se, _ = _mean_se(d)
                 print(f"rate_step Rr={point[0]:.4f} Xs={point[1]:.4f} stop={stop} "
                       f"{fast:g}->{slow:g}: change={m:+.2e} se={se:.1e}")
-                if slow == ordered[-1] and stop in ("z6", "knee") and math.isfinite(m):
+                if slow == ordered[-1] and stop in stops[:2] and math.isfinite(m):
                     worst = abs(m) if not math.isfinite(worst) else max(worst, abs(m))
     return worst
 
 
-def run(points, seeds, n, rates, values=None, jobs=1, cache=None) -> float:
+def run(points, seeds, n, rates, values=None, jobs=1, cache=None, naive=False) -> float:
     """All compressions (serially or in ``jobs`` processes), their lines and summary.
 
     Returns rate_change_slowest (see the module docstring); NaN with one rate.
@@ -179,17 +211,17 @@ def run(points, seeds, n, rates, values=None, jobs=1, cache=None) -> float:
     records = {}
     if jobs == 1:
         for p, s, r in tasks:
-            records[p, s, r] = _run_one(p, s, n, r, values, cache, source)
+            records[p, s, r] = _run_one(p, s, n, r, values, cache, source, naive)
             print(_format(p, s, r, records[p, s, r]), flush=True)
     else:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(_run_one, p, s, n, r, values, cache, source): (p, s, r)
+            futures = {pool.submit(_run_one, p, s, n, r, values, cache, source, naive): (p, s, r)
                        for p, s, r in tasks}
             for future in as_completed(futures):
                 records[futures[future]] = future.result()
         for p, s, r in tasks:
             print(_format(p, s, r, records[p, s, r]), flush=True)
-    return summarise(records, points, seeds, rates)
+    return summarise(records, points, seeds, rates, NAIVE_STOPS if naive else STOPS)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -204,6 +236,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--cache", default=None, help="folder of finished compressions")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--naive", action="store_true",
+                        help="the naive count only, no probes (the unconverged settings)")
     args = parser.parse_args(argv)
     try:
         seeds = [int(s) for s in args.seeds.split(",")]
@@ -219,7 +253,7 @@ def main(argv: list[str] | None = None) -> None:
     except (TypeError, ValueError) as err:
         parser.error(f"--set: {err}")
     print(f"study=md n={args.n} seeds={seeds} rates={rates}", file=sys.stderr)
-    worst = run(points, seeds, args.n, rates, values, args.jobs, args.cache)
+    worst = run(points, seeds, args.n, rates, values, args.jobs, args.cache, args.naive)
     print(f"rate_change_slowest={worst:.2e}")
 
 
