@@ -133,3 +133,15 @@ def test_evals_study_ends_with_the_median_of_its_packings(capsys):
     cpu = sorted(float(p["cpu"]) for p in packings)
     assert float(lines[-3].split("=")[1]) == pytest.approx(0.5 * (cpu[2] + cpu[3]), abs=0.06)
     assert lines[-2] == f"capped_minimisations_max={max(int(p['capped']) for p in packings)}"
+
+
+def test_counting_only_real_contacts_stops_the_paper_rule_no_earlier(capsys):
+    # fewer pairs counted (only overlaps above the energy tolerance's) -> Z = 6 later
+    bench.compare([(1.0, 0.0)], [1, 2], 32, ("paper_z6", "paper_z6/above_h_min"))
+    out = capsys.readouterr().out
+    rows = re.findall(r"seed=(\d+) \{'protocol': 'paper_z6'(, 'paper_z6_count': "
+                      r"'above_h_min')?\}: status=ok phi_j=(\S+)", out)
+    phi = {(seed, bool(above)): float(value) for seed, above, value in rows}
+    assert len(phi) == 4
+    for seed in ("1", "2"):
+        assert phi[seed, True] >= phi[seed, False]

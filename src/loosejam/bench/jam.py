@@ -9,8 +9,10 @@ Studies (each prints one line per packing and name=value summary lines):
   the largest per-sample change of phi_J over the precision knobs,
   ``max_abs_change=<value>`` last.
 * ``compare``: ``bisect``, ``extrapolate`` with each preparation, and ``paper_z6`` from
-  the same starts (``--protocols`` picks some); means, scatter, per-sample offsets to
-  bisect (or to the default when bisect is not run), force evaluations, CPU seconds;
+  the same starts (``--protocols`` picks some, or adds ``paper_z6/above_h_min``: the
+  paper rule counting only overlaps above the energy tolerance's, issue #16); means,
+  scatter, per-sample offsets to bisect (or to the default when bisect is not run),
+  force evaluations, CPU seconds;
   with mono among the points, ``delta`` lines per other point and protocol: Delta =
   phi_J - phi_J(mono) paired by seed and the change of the offset to the reference
   (``offset_shift``), each with its standard error over seeds.
@@ -79,9 +81,15 @@ PROTOCOL_VARIANTS = {
     "extrapolate/quench": {"protocol": "extrapolate", "preparation": "quench"},
     "extrapolate/compress": {"protocol": "extrapolate", "preparation": "compress"},
     "paper_z6": {"protocol": "paper_z6"},
+    # the residual-overlap artefact (issue #16): Z counts only pairs whose overlap exceeds
+    # the one a pair holding energy_tol leaves; not in the default comparison
+    "paper_z6/above_h_min": {"protocol": "paper_z6", "paper_z6_count": "above_h_min"},
 }
+#: the comparison run when --protocols is not given (docs/jamming.md's table).
+DEFAULT_COMPARE = ("bisect", "extrapolate/quench", "extrapolate/compress", "paper_z6")
 # most expensive first (measured, docs/jamming.md table), so that a --jobs pool drains evenly
-COST_ORDER = ("bisect", "paper_z6", "extrapolate/compress", "extrapolate/quench")
+COST_ORDER = ("bisect", "paper_z6", "paper_z6/above_h_min", "extrapolate/compress",
+              "extrapolate/quench")
 
 
 def _points(text: str) -> list[tuple[float, float]]:
@@ -188,7 +196,7 @@ def precision(points, seeds, n) -> None:
     print(f"max_abs_change={worst:.2e}")
 
 
-def compare(points, seeds, n, protocols=tuple(PROTOCOL_VARIANTS), jobs=1,
+def compare(points, seeds, n, protocols=DEFAULT_COMPARE, jobs=1,
             bisect_tol=None, cache=None) -> None:
     """Protocols from the same starts: phi_J, offsets to the reference, cost.
 
@@ -324,8 +332,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seeds", default=None,
                         help="comma list (default 1,...,8; evals 1,...,5)")
     parser.add_argument("--points", default="mono,0.9:0.1")
-    parser.add_argument("--protocols", default=",".join(PROTOCOL_VARIANTS),
-                        help=f"compare: comma list of {sorted(PROTOCOL_VARIANTS)}")
+    parser.add_argument("--protocols", default=",".join(DEFAULT_COMPARE),
+                        help=f"compare: comma list of {sorted(PROTOCOL_VARIANTS)} (default "
+                        f"{','.join(DEFAULT_COMPARE)})")
     parser.add_argument("--jobs", type=int, default=1,
                         help="compare: packings run in this many processes (default 1)")
     parser.add_argument("--cache", default=None,
