@@ -4,6 +4,8 @@
 # {OUT}/robustness/<protocol>/: an interrupted run resumes, finished packings are kept.
 # paper_md_z6 and paper_md_knee come from ONE damped compression (rule robustness_md).
 
+from loosejam.jamming.protocols import ProtocolSettings, settings_read
+
 ROBUSTNESS = config["robustness"]
 ROBUSTNESS_BASE = {"law": config["simulation"]["law"],
                    **config["simulation"]["protocol_settings"],
@@ -33,7 +35,9 @@ rule robustness_jam:
     wildcard_constraints:
         protocol="extrapolate|bisect|paper_z6",
     params:
-        settings=lambda wc: {**ROBUSTNESS_BASE, "protocol": wc.protocol},
+        # only what the protocol reads: tuning the md_* knobs reruns no packing of these
+        settings=lambda wc: settings_read(
+            ProtocolSettings.from_mapping({**ROBUSTNESS_BASE, "protocol": wc.protocol})),
         job=lambda wc: {"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
                         "seed": int(wc.seed)},
         source=SOURCE,

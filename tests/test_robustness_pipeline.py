@@ -11,7 +11,7 @@ import yaml
 
 from loosejam.analysis.robustness import PAPER_DELTA
 
-from .workflow_copy import ROOT, snakemake, workflow_copy
+from .workflow_copy import ROOT, job_counts, snakemake, workflow_copy
 
 CONFIGS = ["--configfile", "tests/config_ci.yaml", "tests/config_robustness_ci.yaml"]
 LABELS = ["extrapolate", "paper_z6", "paper_md_z6", "paper_md_knee"]
@@ -86,6 +86,20 @@ def test_rerun_keeps_finished_packings(robustness_run):
     assert done.returncode == 0, done.stderr[-3000:]
     assert victim.exists()
     assert all(f.stat().st_mtime_ns == t for f, t in stamps.items())
+
+
+def test_tuning_the_damped_compression_reruns_only_its_packings(robustness_run):
+    design = _design()
+    design["protocol_settings"] = {**design["protocol_settings"], "md_relax_max_steps": 1234}
+    tuned = robustness_run / "tests" / "md_tuned.yaml"
+    tuned.write_text(yaml.safe_dump({"robustness": design}))
+    done = snakemake(robustness_run, "robustness", "-n", *CONFIGS, "tests/md_tuned.yaml",
+                     timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    jobs = job_counts(done.stdout + done.stderr)
+    # the 2 x 2 compressions (each writes both md packings), then aggregate and figure
+    assert jobs == {"robustness_md": 4, "robustness_aggregate": 1, "robustness_figure": 1,
+                    "robustness": 1}, done.stdout[-2000:]
 
 
 def test_figure_exists(robustness_run):
