@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from loosejam.bench import jam as bench
+from loosejam.jamming.protocols import ProtocolSettings
 
 
 def _table(capsys, jobs):
@@ -145,3 +146,14 @@ def test_counting_only_real_contacts_stops_the_paper_rule_no_earlier(capsys):
     assert len(phi) == 4
     for seed in ("1", "2"):
         assert phi[seed, True] >= phi[seed, False]
+
+
+def test_cache_key_holds_the_effective_settings():
+    # a default spelt out is the same entry; a changed default would be a new one
+    assert bench.settings_key({}) == bench.settings_key(
+        {"force_tol": ProtocolSettings().force_tol})
+    assert bench.settings_key({})["force_tol"] == ProtocolSettings().force_tol
+    # the damped compression's knobs key only its own entries
+    assert not any(k.startswith("md_") for k in bench.settings_key({}))
+    md = bench.settings_key({"protocol": "paper_md_z6"})
+    assert md["md_relax_max_steps"] == ProtocolSettings().md_relax_max_steps

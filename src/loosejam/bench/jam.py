@@ -50,7 +50,7 @@ import numpy as np
 from ..config import parse_overrides
 from ..io import source_hash
 from ..jamming.job import jam_packing
-from ..jamming.protocols import ProtocolSettings
+from ..jamming.protocols import ProtocolSettings, settings_read
 from . import plain_text
 
 NOTCHES = {
@@ -141,6 +141,12 @@ def _run(point, seed, n, values):
     return result
 
 
+def settings_key(values: dict) -> dict:
+    """The settings a cache entry is keyed by: every field the protocol reads, defaults
+    filled in, so that a changed default is a new key (the overrides alone are not)."""
+    return json.loads(json.dumps(settings_read(ProtocolSettings(**values))))
+
+
 def cached_json(cache, record: dict, compute) -> dict:
     """``compute()`` (a JSON-able dict), or the one stored in folder ``cache`` for the same
     ``record`` (start, settings, engine sources); a new result is stored atomically.
@@ -167,7 +173,7 @@ def _sample(point, seed, n, values, cache=None, source="") -> Sample:
     """One packing's Sample; with ``cache`` (a folder) read it from there if a run of the
     same start, settings and engine sources (``source``) is stored, else run and store it."""
     record = {"size_ratio": point[0], "x_small": point[1], "seed": seed, "n_particles": n,
-              "settings": values, "source": source}
+              "settings": settings_key(values), "source": source}
 
     def compute() -> dict:
         result = _jam(point, seed, n, values)

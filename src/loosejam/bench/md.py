@@ -49,7 +49,7 @@ from ..jamming.dynamic import compress, crossing_phi, knee_phi, md_outcomes, ove
 from ..jamming.packing import composition, initial_state, set_phi
 from ..jamming.protocols import Driver, ProtocolSettings
 from . import plain_text
-from .jam import _points, _sd, cached_json
+from .jam import _points, _sd, cached_json, settings_key
 
 #: the stops summarised (relaxed and naive count, threshold variants).
 STOPS = ("z6", "knee", "naive_z6", "naive_knee", "z6_h/10", "z6_h*10", "knee_h/10",
@@ -150,7 +150,8 @@ def _format(point, seed, rate, record) -> str:
 
 def _run_one(point, seed, n, rate, values, cache, source, naive=False) -> dict:
     record = {"size_ratio": point[0], "x_small": point[1], "seed": seed, "n_particles": n,
-              "md_strain_rate": rate, "settings": values, "source": source,
+              "settings": settings_key({**values, "protocol": "paper_md_z6",
+                                        "md_strain_rate": rate}), "source": source,
               "study": "md_naive" if naive else "md"}
     compute = naive_record if naive else compression_record
     return cached_json(cache, record, lambda: compute(point, seed, n, rate, values))

@@ -156,7 +156,7 @@ properties:
           md_relax_force_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-3,
                                description: "paper_md_*: a probe is balanced at max force <
                                  this x mean contact force"}
-          md_relax_max_steps: {type: integer, minimum: 1, default: 20000,
+          md_relax_max_steps: {type: integer, minimum: 1, default: 80000,
                                description: "paper_md_*: FIRE iterations allowed per probe"}
           md_h_min: {type: number, exclusiveMinimum: 0, default: 1.0e-5,
                      description: "paper_md_*: a probe's contact is a pair with h = 1 -
