@@ -59,4 +59,5 @@ robustness:            # snakemake --cores 2 robustness (not in all): Delta unde
     - {size_ratio: 0.85, x_small: 0.05}
   seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
   protocols: [extrapolate, paper_z6, paper_md_z6, paper_md_knee]
-  protocol_settings: {}  # e.g. md_strain_rate: 1.0e-5 (the default, the slowest measured)
+  protocol_settings:    # the damped compression at the slowest rate measured (docs/jamming.md)
+    md_strain_rate: 1.0e-6
