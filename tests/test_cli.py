@@ -86,7 +86,7 @@ def test_bench_dispatches_to_each_benchmark(capsys):
     lines = capsys.readouterr().out.splitlines()
     assert lines[-2] == "grid_points=121" and lines[-1].startswith("grid_solve_seconds=")
     assert main(["bench", "nope"]) == 2
-    assert "must be one of ['dem', 'jam', 'theory']" in capsys.readouterr().err
+    assert "must be one of ['dem', 'jam', 'md', 'theory']" in capsys.readouterr().err
 
 
 def test_no_library_module_imports_the_cli():

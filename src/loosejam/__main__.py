@@ -11,7 +11,7 @@
       quantiles, mean 1: loosejam.jamming.diameters_for), labelled R_r = 1, X_s = 0.
   loosejam warm
       compile (or load from the cache) the numba kernels.
-  loosejam bench {dem,theory,jam} [ARGS ...]
+  loosejam bench {dem,theory,jam,md} [ARGS ...]
       the benchmarks (loosejam.bench); loosejam bench jam --help lists its studies.
 
 --set overrides a field of the protocol settings (config.yaml's
@@ -80,7 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
                      "(repeatable; the keys of simulation.protocol_settings)")
     sub.add_parser("warm", help="compile (or load from cache) the numba kernels",
                    description="Compile (or load from the cache) the numba kernels.")
-    bench = sub.add_parser("bench", help="run a benchmark: dem, theory or jam",
+    bench = sub.add_parser("bench", help="run a benchmark: dem, theory, jam or md",
                            description="Run a benchmark; loosejam bench NAME --help "
                            "shows its options.", add_help=False)
     bench.add_argument("args", nargs=argparse.REMAINDER, help="NAME [ARGS ...]")
