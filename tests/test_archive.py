@@ -371,3 +371,23 @@ def test_key_leaves_out_the_settings_its_protocol_never_reads():
                                            "law": "hertz", "protocol_settings": {}})
     assert not any(name.startswith("md_") for name in resolved["protocol_settings"])
     assert "force_tol" in resolved["protocol_settings"]
+
+
+def test_drift_guard_tells_roundoff_from_drift(tmp_path):
+    import xarray as xr
+
+    from loosejam.archive import ROUNDOFF_RTOL, _differences
+
+    def packing(name, spread, phi):
+        path = tmp_path / name
+        xr.Dataset({"realised_polydispersity": ((), spread), "phi_j": ((), phi),
+                    "realised_skewness": ((), 1.0 if spread else 0.0),  # 0/0 of one size
+                    "status": ((), 0)}).to_netcdf(path)
+        return path
+
+    archived = packing("a.nc", 3.372627522643249e-15, 0.6428922)
+    other_cpu = packing("b.nc", 0.0, 0.6428922 + 1e-16)  # the reduction's last bits
+    drifted = packing("c.nc", 0.0, 0.6428922 + 1e-7)  # a changed trajectory
+    assert _differences(archived, other_cpu) != []  # not bit for bit
+    assert _differences(archived, other_cpu, ROUNDOFF_RTOL) == []
+    assert [d.split()[0] for d in _differences(archived, drifted, ROUNDOFF_RTOL)] == ["phi_j"]

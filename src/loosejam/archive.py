@@ -25,7 +25,8 @@ The key is in the path, so Snakemake needs no ``.snakemake`` metadata (a fresh c
 has none and compares only modification times): a job is scheduled exactly when its
 key's file is absent. Files of other keys are stale; they are never inputs, and
 ``loosejam archive prune`` deletes them. ``loosejam archive verify`` re-jams archived
-packings that the key calls valid and compares them bit for bit (the drift guard).
+packings that the key calls valid and compares them bit for bit, or to round-off
+(1e-13) where another CPU's floating-point reductions differ (the drift guard).
 
 The key covers code and libraries, not the machine: that bits agree across CPUs and
 operating systems is what the drift guard checks, on the CI machine.
@@ -477,9 +478,10 @@ def archive_status(packings: Mapping[Any, Packing]) -> tuple[list[Packing], list
     return valid, missing, stale
 
 
-def _differences(archived: Path, fresh: Path) -> list[str]:
-    """What differs between two packing files: values (bits, NaN = NaN), dtypes,
-    variable attributes and the job's global attributes (provenance excluded)."""
+def _differences(archived: Path, fresh: Path, rtol: float = 0.0) -> list[str]:
+    """What differs between two packing files: values (bits, NaN = NaN; floats to
+    ``rtol``, see ``ROUNDOFF_RTOL``, if it is not 0), dtypes, variable attributes and the
+    job's global attributes (provenance excluded)."""
     import numpy as np
     import xarray as xr
 
@@ -490,6 +492,10 @@ def _differences(archived: Path, fresh: Path) -> list[str]:
     with xr.open_dataset(archived, mask_and_scale=False) as a, \
             xr.open_dataset(fresh, mask_and_scale=False) as b:
         names = sorted((set(a.variables) | set(b.variables)) - NOT_COMPARED)
+        if rtol and all(float(np.max(np.abs(f["realised_polydispersity"].values))) <= rtol
+                        for f in (a, b) if "realised_polydispersity" in f.variables):
+            # one size up to round-off: its skewness is 0/0 (reads -1, 0 or 1 by CPU)
+            names = [n for n in names if n != "realised_skewness"]
         for name in names:
             if name not in a.variables or name not in b.variables:
                 out.append(f"{name} only in the {'archived' if name in a.variables else 'new'}"
@@ -497,8 +503,7 @@ def _differences(archived: Path, fresh: Path) -> list[str]:
                 continue
             x, y = a[name].values, b[name].values
             same = x.dtype == y.dtype and x.shape == y.shape and (
-                np.array_equal(x, y, equal_nan=True) if x.dtype.kind in "fc"
-                else bool(np.all(x == y)))
+                _close(x, y, rtol) if x.dtype.kind in "fc" else bool(np.all(x == y)))
             if not same:
                 shown = f"{x.ravel()[0]!r} vs {y.ravel()[0]!r}" if x.size == 1 else \
                     f"{int(np.sum(x != y)) if x.shape == y.shape else 'shape'} elements"
@@ -508,6 +513,25 @@ def _differences(archived: Path, fresh: Path) -> list[str]:
         if not _same_attrs(a.attrs, b.attrs, skip_attrs):
             out.append("global attributes")
     return out
+
+
+#: the drift guard's round-off tolerance: absolute for values below 1, relative above (a
+#: statistic that is zero up to round-off, like the spread of one size, reads 3e-15 on
+#: one CPU and 0 on another, whose numpy reductions take other SIMD paths). A changed
+#: trajectory moves phi_J by 1e-7 or more, five orders above it.
+ROUNDOFF_RTOL = 1e-13
+
+
+def _close(x, y, rtol: float) -> bool:
+    """Float arrays equal (NaN = NaN): bit for bit for rtol 0, else to ``rtol``."""
+    import numpy as np
+
+    if rtol == 0.0:
+        return bool(np.array_equal(x, y, equal_nan=True))
+    both_nan = np.isnan(x) & np.isnan(y)
+    scale = np.maximum(np.maximum(np.abs(x), np.abs(y)), 1.0)
+    ok = both_nan | (np.abs(x - y) <= rtol * scale)
+    return bool(np.all(ok))
 
 
 def _same_attrs(x: Mapping[str, Any], y: Mapping[str, Any], skip: set[str]) -> bool:
@@ -546,7 +570,8 @@ def _choose(valid: Sequence[Packing], n: int) -> list[Packing]:
 
 def verify(config: Mapping[str, Any], n: int = 2, out=sys.stdout) -> int:
     """The drift guard: re-jam ``n`` archived packings that the key calls valid (one
-    mono, one binary for n = 2, the cheapest of each) and compare them bit for bit.
+    mono, one binary for n = 2, the cheapest of each) and compare them bit for bit, or,
+    where the bits differ, to round-off (``ROUNDOFF_RTOL``; the line says which).
 
     Every valid file's recorded ``archive_key`` is checked against its name first.
     Prints one line. Returns 0 when all compared packings are identical or when no
@@ -579,19 +604,28 @@ def verify(config: Mapping[str, Any], n: int = 2, out=sys.stdout) -> int:
     start = time.perf_counter()
     chosen = _choose(valid, n)
     simulation = packing_simulation(config["simulation"])
+    roundoff: list[str] = []
     with tempfile.TemporaryDirectory(prefix="loosejam-verify-") as tmp:
         for p in chosen:
             # no per-packing summary lines: the guard's output is its one line
             fresh = run_jam_job(p.size_ratio, p.x_small, p.seed, simulation, p.save_positions,
                                 Path(tmp) / p.path.name, attrs=p.attrs(), summary=())
-            diff = _differences(p.path, fresh)
+            exact = _differences(p.path, fresh)
+            diff = _differences(p.path, fresh, ROUNDOFF_RTOL) if exact else []
             if diff:
                 more = f" (+{len(diff) - 3} more)" if len(diff) > 3 else ""
                 print(f"archive verify: MISMATCH {p.path}: {'; '.join(diff[:3])}{more}",
                       file=out)
                 return 1
+            if exact:
+                roundoff.append(f"{p.path.name}: "
+                                + " ".join(d.split(" archived")[0] for d in exact))
     names = ", ".join(p.path.name for p in chosen)
-    print(f"archive verify: {len(chosen)} re-jammed bit for bit identical ({names}) in "
+    how = "bit for bit identical" if not roundoff else (
+        f"identical to round-off ({ROUNDOFF_RTOL:g}; not bit for bit: "
+        f"{'; '.join(roundoff)}; this CPU's floating-point reductions differ from the "
+        "archive's)")
+    print(f"archive verify: {len(chosen)} re-jammed {how} ({names}) in "
           f"{time.perf_counter() - start:.0f} s; {counts}", file=out)
     return 0
 
