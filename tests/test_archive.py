@@ -311,7 +311,7 @@ def test_verify_names_a_tampered_packing(origin, tmp_path):
     clone = _clone(origin, tmp_path / "clone")
     binary = next(p for p in _packings(clone) if "Rr~0.85" in p.name)
     with netCDF4.Dataset(binary, "a") as nc:
-        nc["phi_j"][:] = nc["phi_j"][:] + 1e-12
+        nc["phi_j"][:] = nc["phi_j"][:] + 1e-11  # above the round-off tolerance (1e-12)
     done = _archive_cmd(clone, "verify", "--n", "2")
     assert done.returncode == 1
     assert len(done.stdout.splitlines()) == 1

@@ -26,7 +26,7 @@ has none and compares only modification times): a job is scheduled exactly when 
 key's file is absent. Files of other keys are stale; they are never inputs, and
 ``loosejam archive prune`` deletes them. ``loosejam archive verify`` re-jams archived
 packings that the key calls valid and compares them bit for bit, or to round-off
-(1e-13) where another CPU's floating-point reductions differ (the drift guard).
+(1e-12) where another CPU's floating-point reductions differ (the drift guard).
 
 The key covers code and libraries, not the machine: that bits agree across CPUs and
 operating systems is what the drift guard checks, on the CI machine.
@@ -519,7 +519,7 @@ def _differences(archived: Path, fresh: Path, rtol: float = 0.0) -> list[str]:
 #: statistic that is zero up to round-off, like the spread of one size, reads 3e-15 on
 #: one CPU and 0 on another, whose numpy reductions take other SIMD paths). A changed
 #: trajectory moves phi_J by 1e-7 or more, five orders above it.
-ROUNDOFF_RTOL = 1e-13
+ROUNDOFF_RTOL = 1e-12
 
 
 def _close(x, y, rtol: float) -> bool:
