@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from loosejam.analysis import fcc
-from loosejam.dem import State
+from loosejam.dem import State, evaluate
 from loosejam.jamming import (
     ProtocolSettings,
     composition,
@@ -339,3 +339,21 @@ def test_each_minimisation_takes_the_tolerance_of_its_stage(monkeypatch):
     assert min(carry) > top / 2 and max(window) < 2 * top
     fitted = protocols.fit_points(s, np.array(result.outcome.trace))[:, 1]
     assert set(fitted) <= set(window)
+
+
+def test_handoff_runs_fire_then_lbfgs_and_keeps_the_books():
+    # A jammed state: FIRE stops at the handoff tolerance, L-BFGS takes it to the
+    # tolerance (brute-force forces), and the Driver counts both minimisations and all
+    # their force evaluations. An unjammed state is not polished.
+    settings = ProtocolSettings(max_force_evaluations=10**6)
+    driver = protocols.Driver(settings, progress=None)
+    state = initial_state(composition(128, 1.0, 0.0), 3, 0.70)
+    result = driver.minimise(state, force_tol=1e-6, handoff_tol=1e-2)
+    assert result.converged and result.reason == "force" and driver.minimisations == 2
+    assert result.force_evaluations == driver.force_evaluations
+    ev = evaluate(state.positions, state.diameters, state.box)
+    assert np.max(np.linalg.norm(ev.forces, axis=1)) < 1e-6 * ev.mean_contact_force
+    dilute = protocols.Driver(settings, progress=None)
+    loose = initial_state(composition(128, 1.0, 0.0), 3, 0.40)
+    assert dilute.minimise(loose, force_tol=1e-6, handoff_tol=1e-2).reason == "energy"
+    assert dilute.minimisations == 1

@@ -15,6 +15,8 @@ Abstractions, one module each:
   :func:`contacts` and :func:`pairs_within` for analysis.
 * :mod:`~loosejam.dem.forces`: :func:`evaluate` (energy, forces, stress, pressure).
 * :mod:`~loosejam.dem.fire`: :func:`minimise` (FIRE 2.0, whole loop compiled).
+* :mod:`~loosejam.dem.lbfgs`: :func:`~loosejam.dem.lbfgs.polish` (L-BFGS from a nearly
+  relaxed state: the last decades of force tolerance near jamming).
 * :mod:`~loosejam.dem.dynamics`: :func:`run_dynamics` (velocity Verlet + effects).
 
 The benchmark and its hand-written reference kernel live outside the engine, in

@@ -71,6 +71,7 @@ __all__ = [
     "MinimiseResult",
     "fire_kernel",
     "minimise",
+    "minimise_result",
     "prepare_cache",
 ]
 
@@ -303,6 +304,16 @@ def minimise(
                     float(energy_tol))
     nl, out = fire_kernel(cache.arrays(), v, f, law, scene.effect_records(minimisation=True),
                           scene.fire.constants(), stop, rebuild_first)
+    return minimise_result(state, cache, nl, out, law)
+
+
+def minimise_result(state: State, cache: NeighbourCache, nl, out: FireOutcome, law,
+                    reasons: dict[int, str] | None = None) -> MinimiseResult:
+    """Write a minimiser kernel's sorted positions back to ``state`` and evaluate them.
+
+    ``nl``, ``out``: what the kernel returned; ``reasons``: stop codes beyond
+    ``STOP_REASONS`` (another kernel's, never converged).
+    """
     cache.adopt(nl)
     cache.store(state.positions)
     state._neighbours = cache
@@ -319,5 +330,5 @@ def minimise(
         force_evaluations=int(out.force_evaluations),
         n_rebuilds=int(out.n_rebuilds),
         converged=out.reason in (STOP_FORCE, STOP_ENERGY),
-        reason=STOP_REASONS[out.reason],
+        reason={**STOP_REASONS, **(reasons or {})}[out.reason],
     )

@@ -47,6 +47,7 @@ import numpy as np
 
 from ..config import check_protocol_settings, settings_defaults
 from ..dem import MinimiseResult, Scene, State, contacts, minimise
+from ..dem.lbfgs import polish
 from .packing import set_phi
 
 PROTOCOLS = ("extrapolate", "bisect", "paper_z6", "paper_md_z6", "paper_md_knee")
@@ -87,7 +88,7 @@ class ProtocolSettings:
     ``pressure_floor``, ``steps_per_decade``, ``fit_decades``, ``max_dphi``, and the
     cost levers (commented where they are defined): ``rungs``,
     ``coarse_steps_per_decade``, ``quench_force_tol``, ``carry_force_tol``,
-    ``window_force_tol``, ``quench_dt_start``.
+    ``window_force_tol``, ``lbfgs_handoff_tol``, ``quench_dt_start``.
     Paper rule: ``strain_step`` (relative change of L_z per step), ``paper_z_target``,
     ``paper_z6_count`` ("any" overlap or "above_h_min", see :func:`uniaxial_to_z`).
     Damped compression (paper_md_*; see :func:`loosejam.jamming.dynamic.compress`):
@@ -160,19 +161,22 @@ class ProtocolSettings:
     # carry_force_tol, window_force_tol: force tolerances (0: force_tol) of the
     # decompression steps above the fine rungs (they carry the branch down, part of the
     # preparation like the quench: 1e-3 instead of 1e-4 there moves phi_J by up to 1e-4
-    # per sample) and of the steps onto the fine rungs (the measured points; 1e-3 ->
-    # 1e-4 moves it by < 1e-5, the precision notch force_tol/10). A state at 1e-3 has
-    # its pressure to ~1e-3 relative where the fit needs ~1e-2 for 1e-5 in phi_J; the
-    # steps from 1e-3 to 1e-7 are mostly a slow rearrangement after each decompression
-    # (N = 5000 mono, one floor step: 3223 steps to 1e-3, 33120 to 1e-7, pressure
-    # changed by 2.5e-4; docs/jamming.md, "Cost").
+    # per sample) and of the steps onto the fine rungs (the measured points). A state at
+    # 1e-3 has its pressure to ~1e-3 relative, but it is a state in the middle of the
+    # slow rearrangement after a decompression, and the next step starts from it: the
+    # fitted points need 1e-4 for 1e-5 in phi_J (FIRE to 1e-3 there moved phi_J by up
+    # to 3.2e-5 at N = 5000; docs/jamming.md, "Internal precision").
     carry_force_tol: float = _DEFAULTS["carry_force_tol"]
     window_force_tol: float = _DEFAULTS["window_force_tol"]
-    # quench_dt_start: FIRE's first time step (t0) in the quench's minimisation (0: the
-    # scene's, 0.02; dt_max = 10 dt_start); unless the fire dict fixes dt_start. Off by
-    # default: 0.07 cut the quench's evaluations 2.5x (N = 2000) but its inertia
-    # orders small packings (N = 64 mono seed 10: Q6 = 0.43, phi_J = 0.673 against
-    # Q6 = 0.15, 0.633 with 0.02), and a partly ordered mono reference fakes a valley.
+    # lbfgs_handoff_tol: every decompression step whose tolerance is below it runs FIRE
+    # to this relative force and then the L-BFGS polish (loosejam.dem.lbfgs) on to its
+    # tolerance; 0: FIRE all the way. FIRE removes the rearrangement a step starts;
+    # what follows is a creep along soft modes, which L-BFGS learns: with it the fitted
+    # points reach 1e-4 for about the evaluations FIRE spends to reach 1e-3 (N = 5000,
+    # mono and (0.9, 0.1), seeds 1-2: 79109-115577 against 93932-142771; FIRE to 1e-4:
+    # 170980 for mono seed 1). The quench stays FIRE's (its inertia is part of the
+    # preparation, see quench_dt_start).
+    lbfgs_handoff_tol: float = _DEFAULTS["lbfgs_handoff_tol"]
     quench_dt_start: float = _DEFAULTS["quench_dt_start"]
 
     def __post_init__(self) -> None:
@@ -313,6 +317,7 @@ class Driver:
     def minimise(
         self, state: State, force_hint: float | None = None, decide: bool = False,
         force_tol: float | None = None, dt_start: float | None = None,
+        handoff_tol: float | None = None,
     ) -> MinimiseResult:
         """Minimise ``state`` in place; raise BudgetExceeded past the budget.
 
@@ -326,22 +331,31 @@ class Driver:
         settings'). ``dt_start``: FIRE's first time step (t0) instead of the one from
         the hint (ignored when the settings' fire dict fixes it). A minimisation that
         stops at ``max_steps`` is counted in ``capped_minimisations`` (a ``decide``
-        chunk that is continued is not).
+        chunk that is continued is not). ``handoff_tol``: if the tolerance is below it,
+        FIRE stops at ``handoff_tol`` and an L-BFGS polish (:func:`loosejam.dem.lbfgs.
+        polish`) takes a jammed state on to the tolerance (an unjammed one is done);
+        the result then counts the steps and evaluations of both.
         """
+        tol = self.settings.force_tol if force_tol is None else force_tol
+        polish_to = None
+        if handoff_tol and tol < handoff_tol:
+            polish_to, tol = tol, handoff_tol
+        result = self._fire(state, force_hint, decide, tol, dt_start)
+        if polish_to is not None and result.converged and self.jammed(result):
+            result = self._polish(state, result, polish_to)
+        return result
+
+    def _fire(self, state: State, force_hint: float | None, decide: bool, tol: float,
+              dt_start: float | None) -> MinimiseResult:
         s = self.settings
         while True:
-            left = s.max_force_evaluations - self.force_evaluations
-            if left <= 0:
-                raise BudgetExceeded(
-                    f"budget of {s.max_force_evaluations} force evaluations spent"
-                )
+            left = self._left()
             scene = self._scene_for(force_hint)
             if dt_start is not None and "dt_start" not in s.fire:
                 scene = replace(scene, fire=replace(scene.fire, dt_start=dt_start))
             result = minimise(
                 state, scene, max_steps=min(s.max_steps, left),
-                force_tol=s.force_tol if force_tol is None else force_tol,
-                energy_tol=s.energy_tol,
+                force_tol=tol, energy_tol=s.energy_tol,
             )
             self.force_evaluations += result.force_evaluations
             self.minimisations += 1
@@ -353,15 +367,38 @@ class Driver:
             # every chunk (the paper rule at N = 5000 stalled for an hour this way).
             if result.mean_contact_force > 0.0:
                 force_hint = result.mean_contact_force
+        self._count(result)
+        return result
+
+    def _polish(self, state: State, fired: MinimiseResult, tol: float) -> MinimiseResult:
+        # L-BFGS from where FIRE stopped, under the same budget and step cap.
+        s = self.settings
+        result = polish(state, self.scene, max_steps=min(s.max_steps, self._left()),
+                        force_tol=tol, energy_tol=s.energy_tol)
+        self.force_evaluations += result.force_evaluations
+        self.minimisations += 1
+        self._count(result)
+        return replace(result, steps=fired.steps + result.steps,
+                       force_evaluations=fired.force_evaluations + result.force_evaluations,
+                       n_rebuilds=fired.n_rebuilds + result.n_rebuilds)
+
+    def _left(self) -> int:
+        # force evaluations left in the budget; raises BudgetExceeded at none
+        left = self.settings.max_force_evaluations - self.force_evaluations
+        if left <= 0:
+            raise BudgetExceeded(
+                f"budget of {self.settings.max_force_evaluations} force evaluations spent")
+        return left
+
+    def _count(self, result: MinimiseResult) -> None:
+        # books of one finished minimisation: capped, unconverged, budget spent
         if result.reason == "max_steps":
             self.capped_minimisations += 1
         if not result.converged:
             self.unconverged += 1
-            if self.force_evaluations >= s.max_force_evaluations:
-                raise BudgetExceeded(
-                    f"budget of {s.max_force_evaluations} force evaluations spent"
-                )
-        return result
+            if self.force_evaluations >= self.settings.max_force_evaluations:
+                raise BudgetExceeded(f"budget of {self.settings.max_force_evaluations} "
+                                     "force evaluations spent")
 
     def jammed(self, result: MinimiseResult) -> bool:
         """Jammed: the minimum keeps an energy above energy_tol per particle."""
@@ -543,11 +580,13 @@ def decompress_and_fit(
             slope = y_now / 0.01  # first step: assume phi_J about 0.01 below
         dphi = min((y_now - y_target) / slope, s.max_dphi)
         hint = current_result.mean_contact_force * target / current_result.pressure
-        tol = (s.window_force_tol if target <= fine_top else s.carry_force_tol) or None
+        fitted = target <= fine_top
+        tol = (s.window_force_tol if fitted else s.carry_force_tol) or None
+        handoff = s.lbfgs_handoff_tol or None
         for _attempt in range(7):
             trial = current.copy()
             set_phi(trial, current.phi - dphi)
-            trial_result = driver.minimise(trial, hint, force_tol=tol)
+            trial_result = driver.minimise(trial, hint, force_tol=tol, handoff_tol=handoff)
             # A jammed state that ran out of FIRE steps is kept (counted in the
             # reason): its pressure is far more precise than the fit needs (~1 %).
             if driver.jammed(trial_result):

@@ -103,8 +103,10 @@ properties:
                              description: "extrapolate/quench: force_tol of the quench (0: force_tol)"}
           carry_force_tol: {type: number, minimum: 0, default: 1.0e-3,
                             description: "extrapolate: force_tol of the decompression steps above the fine rungs (0: force_tol)"}
-          window_force_tol: {type: number, minimum: 0, default: 1.0e-3,
+          window_force_tol: {type: number, minimum: 0, default: 1.0e-4,
                              description: "extrapolate: force_tol of the steps onto the fine rungs, the fitted points (0: force_tol)"}
+          lbfgs_handoff_tol: {type: number, minimum: 0, default: 1.0e-2,
+                              description: "extrapolate: a decompression step below this tolerance runs FIRE to it, then L-BFGS (0: FIRE only)"}
           quench_dt_start: {type: number, minimum: 0, default: 0.0,
                             description: "extrapolate/quench: FIRE dt_start of the quench (0: 0.02)"}
           max_force_evaluations: {type: integer, minimum: 1, default: 20000000,

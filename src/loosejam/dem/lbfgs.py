@@ -1,0 +1,260 @@
+"""L-BFGS polish of a nearly relaxed state, the whole loop inside one compiled kernel.
+
+Why a second minimiser: FIRE removes the large rearrangement after a decompression
+step quickly, but near the jamming point its last decades of force tolerance are a
+slow creep along soft modes: at N = 5000, p ~ 1e-6, from a relative force of 1e-3 to
+1e-4 FIRE took 28094 and 49686 force evaluations where this kernel took ~8e3-2e4 from
+the same states (docs/jamming.md, "Internal precision"). L-BFGS learns the soft
+curvature from its last ``memory`` steps.
+
+Algorithm: Nocedal & Wright, *Numerical Optimization*, 2nd ed., Alg. 7.4 (two-loop
+recursion) and 7.5, with H0 = (s.y / y.y) I from the newest pair, and a backtracking
+(Armijo) line search (Alg. 3.1; c1 = 1e-4, halving). The first step, and any step
+after a reset, is steepest descent scaled so that no particle moves further than
+``max_move``; so is every trial step (a cap on the largest particle displacement).
+A pair with s.y <= 0 is not stored (the Hessian estimate must stay positive
+definite); a direction that is not downhill resets the memory.
+
+Neighbour list: positions move in the cell-sorted frame of the Verlet list; the search
+direction lives in the ``v`` work array, which a rebuild permutes with the positions.
+A rebuild empties the memory (the stored pairs are in the old order): rebuilds are
+rare in a polish, whose displacements are far below the skin.
+
+Round-off: near the floor pressure the energy is ~1e-7 eps and its decrease per step
+~1e-17; a step whose energy change is below 1e-13 of the energy cannot be tested by
+Armijo, and is accepted when the directional derivative at the trial point is still
+not uphill beyond 0.9 |g.d| (the Wolfe curvature side); if neither holds after
+``MAX_HALVINGS`` halvings the kernel stops with reason ``line_search``.
+
+Convergence: the same rule as FIRE (:mod:`loosejam.dem.fire`): max_i |F_i| <
+force_tol * <|F_ij|> (relative) or < force_tol; or energy per particle < energy_tol.
+Units: eps, d_l; m plays no role.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from loosejam.dem.fire import (
+    STOP_ENERGY,
+    STOP_FORCE,
+    STOP_MAX_STEPS,
+    FireOutcome,
+    FireStop,
+    MinimiseResult,
+    minimise_result,
+    prepare_cache,
+)
+from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, forces_of
+from loosejam.dem.neighbours import displacements_since_build, must_rebuild, rebuild_list
+from loosejam.dem.scene import Scene
+from loosejam.dem.state import State
+
+__all__ = ["STOP_LINE_SEARCH", "lbfgs_kernel", "polish"]
+
+#: the line search found no acceptable step (round-off; not converged).
+STOP_LINE_SEARCH = 4
+#: halvings of a trial step before the line search gives up.
+MAX_HALVINGS = 40
+_C1 = 1e-4
+
+
+@njit(cache=True)
+def _dot(a, b):
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i, 0] * b[i, 0] + a[i, 1] * b[i, 1] + a[i, 2] * b[i, 2]
+    return s
+
+
+@njit(cache=True)
+def _max_norm(a):
+    m = 0.0
+    for i in range(a.shape[0]):
+        m = max(m, a[i, 0] * a[i, 0] + a[i, 1] * a[i, 1] + a[i, 2] * a[i, 2])
+    return np.sqrt(m)
+
+
+@njit(cache=True)
+def _axpy(a, x, y):
+    """y <- y + a x (in place, no temporaries)."""
+    for i in range(x.shape[0]):
+        y[i, 0] += a * x[i, 0]
+        y[i, 1] += a * x[i, 1]
+        y[i, 2] += a * x[i, 2]
+
+
+@njit(cache=True)
+def _direction(f, s_mem, y_mem, rho, n_mem, newest, d, alpha):
+    """d <- H f (H the L-BFGS inverse Hessian of the stored pairs; f = -gradient)."""
+    m = s_mem.shape[0]
+    d[:, :] = f
+    for j in range(n_mem):  # newest to oldest
+        k = (newest - j) % m
+        alpha[k] = rho[k] * _dot(s_mem[k], d)
+        _axpy(-alpha[k], y_mem[k], d)
+    if n_mem > 0:
+        gamma = 1.0 / (rho[newest] * _dot(y_mem[newest], y_mem[newest]))
+        for i in range(d.shape[0]):
+            d[i, 0] *= gamma
+            d[i, 1] *= gamma
+            d[i, 2] *= gamma
+    for j in range(n_mem - 1, -1, -1):  # oldest to newest
+        k = (newest - j) % m
+        beta = rho[k] * _dot(y_mem[k], d)
+        _axpy(alpha[k] - beta, s_mem[k], d)
+
+
+@njit(cache=True)
+def _pair(x, x_old, f, f_old, s, y):
+    """s <- x - x_old, y <- f_old - f (= g - g_old); returns s.y."""
+    sy = 0.0
+    for i in range(x.shape[0]):
+        for c in range(3):
+            s[i, c] = x[i, c] - x_old[i, c]
+            y[i, c] = f_old[i, c] - f[i, c]
+            sy += s[i, c] * y[i, c]
+    return sy
+
+
+@njit(cache=True)
+def lbfgs_kernel(nl, v, f, law, effects, stop, memory, max_move, rebuild_first):
+    """Run the L-BFGS polish on the cell-sorted record ``nl`` (a
+    :class:`~loosejam.dem.neighbours.VerletArrays`); see the module docstring.
+
+    v, f: (N, 3) work arrays (v holds the search direction); ``stop``: a
+    :class:`~loosejam.dem.fire.FireStop`; ``memory``: pairs kept (>= 1); ``max_move``:
+    the largest particle displacement of one trial step (d_l). Returns (nl,
+    :class:`~loosejam.dem.fire.FireOutcome`); steps counts accepted steps.
+    """
+    n = nl.x.shape[0]
+    n_rebuilds = 0
+    disp = displacements_since_build(nl)
+    if rebuild_first or must_rebuild(disp, nl.skin):
+        nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
+    buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
+    f[:, :] = 0.0
+    sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
+    n_eval = 1
+    s_mem = np.zeros((memory, n, 3))
+    y_mem = np.zeros((memory, n, 3))
+    rho = np.zeros(memory)
+    alpha_mem = np.zeros(memory)
+    f_old = np.empty((n, 3))
+    x_old = np.empty((n, 3))
+    n_mem = 0
+    newest = memory - 1
+    reason = STOP_MAX_STEPS
+    step = 0
+    inv_n = 1.0 / n
+    while True:
+        if sums.energy * inv_n < stop.energy_tol:
+            reason = STOP_ENERGY
+            break
+        if stop.relative:
+            threshold = stop.force_tol * sums.fsum / sums.ncont if sums.ncont > 0 else 0.0
+        else:
+            threshold = stop.force_tol
+        if np.sqrt(sums.fmax2) < threshold:
+            reason = STOP_FORCE
+            break
+        if step >= stop.max_steps:
+            break
+        _direction(f, s_mem, y_mem, rho, n_mem, newest, v, alpha_mem)
+        slope = -_dot(f, v)  # g.d, g = -f
+        if not slope < 0.0:  # not downhill: forget the pairs, go down the force
+            n_mem = 0
+            v[:, :] = f
+            slope = -_dot(f, v)
+        vmax = _max_norm(v)
+        t = 1.0 if n_mem > 0 else max_move / vmax
+        t = min(t, max_move / vmax)
+        energy0 = sums.energy
+        f_old[:, :] = f
+        x_old[:, :] = nl.x
+        rebuilt = False
+        moved = 0.0  # the step already applied to x (x = x_old + moved v)
+        accepted = False
+        for _ in range(MAX_HALVINGS):
+            _axpy(t - moved, v, nl.x)
+            moved = t
+            disp = displacements_since_build(nl)
+            if must_rebuild(disp, nl.skin):
+                nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
+                rebuilt = True
+            f[:, :] = 0.0
+            sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
+            n_eval += 1
+            change = sums.energy - energy0
+            if change <= _C1 * t * slope:
+                accepted = True
+                break
+            if abs(change) <= 1e-13 * energy0 and -_dot(f, v) <= 0.9 * abs(slope):
+                accepted = True
+                break
+            t *= 0.5
+        if not accepted:
+            reason = STOP_LINE_SEARCH
+            break
+        step += 1
+        if rebuilt:
+            n_mem = 0  # the stored pairs are in the old particle order
+            continue
+        newest = (newest + 1) % memory
+        sy = _pair(nl.x, x_old, f, f_old, s_mem[newest], y_mem[newest])
+        if sy > 0.0:
+            rho[newest] = 1.0 / sy
+            n_mem = min(n_mem + 1, memory)
+        else:
+            newest = (newest - 1) % memory
+    return nl, FireOutcome(step, n_eval, n_rebuilds, reason, sums.energy, sums.fsum,
+                           sums.ncont, sums.fmax2)
+
+
+def polish(
+    state: State,
+    scene: Scene | None = None,
+    *,
+    max_steps: int = 100_000,
+    force_tol: float = 1e-9,
+    energy_tol: float = 1e-16,
+    relative_force_tol: bool = True,
+    memory: int = 5,
+    max_move: float = 1e-3,
+) -> MinimiseResult:
+    """Minimise ``state`` with L-BFGS from where it is; positions are updated in place.
+
+    Meant for a state that FIRE has nearly relaxed (see the module docstring); from a
+    far-from-minimum start it is correct but slow (steps capped at ``max_move``, d_l).
+    Tolerances as in :func:`loosejam.dem.fire.minimise` (force relative to the mean
+    contact force unless ``relative_force_tol`` is False; energy per particle in eps).
+    ``memory``: the pairs (s, y) kept; each iteration reads them twice, so its cost
+    beside the force pass grows as 4 ``memory`` vector passes (5: a decompression at
+    N = 5000 took 79109 evaluations and 35 CPU s, 10: 102762 and 55 s, 3: 183826).
+    The result's reason is "force", "energy",
+    "max_steps" or "line_search" (no acceptable step: round-off at a tolerance below
+    what float64 resolves). Raises ValueError (naming the argument) for max_steps < 0,
+    negative tolerances, memory < 1, max_move <= 0 or a box side <= 2 max(d).
+    """
+    scene = Scene() if scene is None else scene
+    if int(max_steps) != max_steps or max_steps < 0:
+        raise ValueError(f"max_steps must be an integer >= 0, got {max_steps}")
+    for name, val in (("force_tol", force_tol), ("energy_tol", energy_tol)):
+        if not np.isfinite(val) or val < 0.0:
+            raise ValueError(f"{name} must be finite and >= 0, got {val}")
+    if int(memory) != memory or memory < 1:
+        raise ValueError(f"memory must be an integer >= 1, got {memory}")
+    if not (np.isfinite(max_move) and max_move > 0.0):
+        raise ValueError(f"max_move must be finite and > 0, got {max_move}")
+    cache, rebuild_first = prepare_cache(state, scene.skin)
+    law = scene.law_record()
+    v = np.zeros((state.n, 3))
+    f = np.zeros((state.n, 3))
+    stop = FireStop(int(max_steps), float(force_tol), bool(relative_force_tol),
+                    float(energy_tol))
+    nl, out = lbfgs_kernel(cache.arrays(), v, f, law, scene.effect_records(minimisation=True),
+                           stop, int(memory), float(max_move), rebuild_first)
+    return minimise_result(state, cache, nl, out, law,
+                           {STOP_LINE_SEARCH: "line_search"})
+
