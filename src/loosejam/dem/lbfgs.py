@@ -47,7 +47,13 @@ from loosejam.dem.fire import (
     prepare_cache,
 )
 from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, forces_of
-from loosejam.dem.neighbours import displacements_since_build, must_rebuild, rebuild_list
+from loosejam.dem.neighbours import (
+    displacements_since_build,
+    must_rebuild,
+    needs_rebuild,
+    rebuild_list,
+    top_two,
+)
 from loosejam.dem.scene import Scene
 from loosejam.dem.state import State
 
@@ -69,53 +75,82 @@ def _dot(a, b):
 
 
 @njit(cache=True)
-def _max_norm(a):
-    m = 0.0
-    for i in range(a.shape[0]):
-        m = max(m, a[i, 0] * a[i, 0] + a[i, 1] * a[i, 1] + a[i, 2] * a[i, 2])
-    return np.sqrt(m)
-
-
-@njit(cache=True)
-def _axpy(a, x, y):
-    """y <- y + a x (in place, no temporaries)."""
-    for i in range(x.shape[0]):
-        y[i, 0] += a * x[i, 0]
-        y[i, 1] += a * x[i, 1]
-        y[i, 2] += a * x[i, 2]
-
-
-@njit(cache=True)
-def _direction(f, s_mem, y_mem, rho, n_mem, newest, d, alpha):
-    """d <- H f (H the L-BFGS inverse Hessian of the stored pairs; f = -gradient)."""
-    m = s_mem.shape[0]
-    d[:, :] = f
-    for j in range(n_mem):  # newest to oldest
-        k = (newest - j) % m
-        alpha[k] = rho[k] * _dot(s_mem[k], d)
-        _axpy(-alpha[k], y_mem[k], d)
-    if n_mem > 0:
-        gamma = 1.0 / (rho[newest] * _dot(y_mem[newest], y_mem[newest]))
-        for i in range(d.shape[0]):
-            d[i, 0] *= gamma
-            d[i, 1] *= gamma
-            d[i, 2] *= gamma
-    for j in range(n_mem - 1, -1, -1):  # oldest to newest
-        k = (newest - j) % m
-        beta = rho[k] * _dot(y_mem[k], d)
-        _axpy(alpha[k] - beta, s_mem[k], d)
-
-
-@njit(cache=True)
-def _pair(x, x_old, f, f_old, s, y):
-    """s <- x - x_old, y <- f_old - f (= g - g_old); returns s.y."""
-    sy = 0.0
+def _update_dot(a, x, y, z):
+    """y <- y + a x, then return z.y (one pass)."""
+    s = 0.0
     for i in range(x.shape[0]):
         for c in range(3):
-            s[i, c] = x[i, c] - x_old[i, c]
-            y[i, c] = f_old[i, c] - f[i, c]
+            y[i, c] += a * x[i, c]
+            s += z[i, c] * y[i, c]
+    return s
+
+
+@njit(cache=True)
+def _direction(f, s_mem, y_mem, rho, yy, n_mem, newest, d, alpha):
+    """d <- H f (H the L-BFGS inverse Hessian of the stored pairs; f = -gradient), by
+    the two-loop recursion with each axpy and the next dot in one pass (2 n_mem + 1
+    passes). Returns (g.d, max_i |d_i|) with g = -f."""
+    m = s_mem.shape[0]
+    n = f.shape[0]
+    d[:, :] = f
+    if n_mem > 0:
+        dot = rho[newest] * _dot(s_mem[newest], d)
+        for j in range(n_mem):  # newest to oldest: d <- d - alpha_k y_k
+            k = (newest - j) % m
+            alpha[k] = dot
+            nxt = (newest - j - 1) % m if j + 1 < n_mem else k
+            z = s_mem[nxt] if j + 1 < n_mem else y_mem[(newest - n_mem + 1) % m]
+            dot = _update_dot(-alpha[k], y_mem[k], d, z)
+            if j + 1 < n_mem:
+                dot *= rho[nxt]
+        # H0 = gamma I, gamma = s.y / y.y of the newest pair; dot = y_oldest.d here
+        gamma = 1.0 / (rho[newest] * yy[newest])
+        for i in range(n):
+            for c in range(3):
+                d[i, c] *= gamma
+        dot *= gamma
+        for j in range(n_mem - 1, -1, -1):  # oldest to newest: d <- d + (alpha - beta) s
+            k = (newest - j) % m
+            beta = rho[k] * dot
+            z = y_mem[(newest - j + 1) % m] if j > 0 else d
+            dot = _update_dot(alpha[k] - beta, s_mem[k], d, z)
+    slope = 0.0
+    dmax2 = 0.0
+    for i in range(n):
+        slope -= f[i, 0] * d[i, 0] + f[i, 1] * d[i, 1] + f[i, 2] * d[i, 2]
+        dmax2 = max(dmax2, d[i, 0] * d[i, 0] + d[i, 1] * d[i, 1] + d[i, 2] * d[i, 2])
+    return slope, np.sqrt(dmax2)
+
+
+@njit(cache=True)
+def _move(x, xref, d, a, f):
+    """x <- x + a d and f <- 0 in one pass; returns the squared two largest displacements
+    from xref (the rebuild rule's a1 >= a2)."""
+    a1 = 0.0
+    a2 = 0.0
+    for i in range(x.shape[0]):
+        u2 = 0.0
+        for c in range(3):
+            x[i, c] += a * d[i, c]
+            f[i, c] = 0.0
+            u = x[i, c] - xref[i, c]
+            u2 += u * u
+        a1, a2 = top_two(u2, a1, a2)
+    return a1, a2
+
+
+@njit(cache=True)
+def _pair(t, d, f, s, y):
+    """s <- t d, y <- y - f (y held the previous force: y = g - g_old); returns (s.y, y.y)."""
+    sy = 0.0
+    yy = 0.0
+    for i in range(d.shape[0]):
+        for c in range(3):
+            s[i, c] = t * d[i, c]
+            y[i, c] -= f[i, c]
             sy += s[i, c] * y[i, c]
-    return sy
+            yy += y[i, c] * y[i, c]
+    return sy, yy
 
 
 @njit(cache=True)
@@ -133,6 +168,7 @@ def lbfgs_kernel(nl, v, f, law, effects, stop, memory, max_move, rebuild_first):
     disp = displacements_since_build(nl)
     if rebuild_first or must_rebuild(disp, nl.skin):
         nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
+    growth = disp.growth  # the diameters do not change in a polish
     buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
     f[:, :] = 0.0
     sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
@@ -140,9 +176,8 @@ def lbfgs_kernel(nl, v, f, law, effects, stop, memory, max_move, rebuild_first):
     s_mem = np.zeros((memory, n, 3))
     y_mem = np.zeros((memory, n, 3))
     rho = np.zeros(memory)
+    yy = np.zeros(memory)
     alpha_mem = np.zeros(memory)
-    f_old = np.empty((n, 3))
-    x_old = np.empty((n, 3))
     n_mem = 0
     newest = memory - 1
     reason = STOP_MAX_STEPS
@@ -161,29 +196,26 @@ def lbfgs_kernel(nl, v, f, law, effects, stop, memory, max_move, rebuild_first):
             break
         if step >= stop.max_steps:
             break
-        _direction(f, s_mem, y_mem, rho, n_mem, newest, v, alpha_mem)
-        slope = -_dot(f, v)  # g.d, g = -f
+        slope, vmax = _direction(f, s_mem, y_mem, rho, yy, n_mem, newest, v, alpha_mem)
         if not slope < 0.0:  # not downhill: forget the pairs, go down the force
             n_mem = 0
-            v[:, :] = f
-            slope = -_dot(f, v)
-        vmax = _max_norm(v)
-        t = 1.0 if n_mem > 0 else max_move / vmax
-        t = min(t, max_move / vmax)
+            slope, vmax = _direction(f, s_mem, y_mem, rho, yy, 0, newest, v, alpha_mem)
+        if vmax == 0.0:  # no force at all: nothing to move (force_tol = 0)
+            reason = STOP_FORCE
+            break
+        t = min(1.0 if n_mem > 0 else np.inf, max_move / vmax)
         energy0 = sums.energy
-        f_old[:, :] = f
-        x_old[:, :] = nl.x
+        slot = (newest + 1) % memory
+        y_mem[slot] = f  # the pair's y is completed after the step
         rebuilt = False
-        moved = 0.0  # the step already applied to x (x = x_old + moved v)
+        moved = 0.0  # the step already applied to x (x = x_before + moved v)
         accepted = False
         for _ in range(MAX_HALVINGS):
-            _axpy(t - moved, v, nl.x)
+            a1, a2 = _move(nl.x, nl.xref, v, t - moved, f)
             moved = t
-            disp = displacements_since_build(nl)
-            if must_rebuild(disp, nl.skin):
+            if needs_rebuild(a1, a2, growth, nl.skin):
                 nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
                 rebuilt = True
-            f[:, :] = 0.0
             sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
             n_eval += 1
             change = sums.energy - energy0
@@ -201,13 +233,14 @@ def lbfgs_kernel(nl, v, f, law, effects, stop, memory, max_move, rebuild_first):
         if rebuilt:
             n_mem = 0  # the stored pairs are in the old particle order
             continue
-        newest = (newest + 1) % memory
-        sy = _pair(nl.x, x_old, f, f_old, s_mem[newest], y_mem[newest])
+        sy, y2 = _pair(moved, v, f, s_mem[slot], y_mem[slot])
         if sy > 0.0:
-            rho[newest] = 1.0 / sy
+            newest = slot
+            rho[slot] = 1.0 / sy
+            yy[slot] = y2
             n_mem = min(n_mem + 1, memory)
-        else:
-            newest = (newest - 1) % memory
+        elif n_mem == memory:
+            n_mem -= 1  # the slot held the oldest pair, now overwritten
     return nl, FireOutcome(step, n_eval, n_rebuilds, reason, sums.energy, sums.fsum,
                            sums.ncont, sums.fmax2)
 
