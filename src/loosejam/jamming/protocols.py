@@ -177,6 +177,11 @@ class ProtocolSettings:
     # 170980 for mono seed 1). The quench stays FIRE's (its inertia is part of the
     # preparation, see quench_dt_start).
     lbfgs_handoff_tol: float = _DEFAULTS["lbfgs_handoff_tol"]
+    # quench_dt_start: FIRE's first time step (t0) in the quench's minimisation (0: the
+    # scene's, 0.02; dt_max = 10 dt_start); unless the fire dict fixes dt_start. Off by
+    # default: 0.07 cut the quench's evaluations 2.5x (N = 2000) but its inertia
+    # orders small packings (N = 64 mono seed 10: Q6 = 0.43, phi_J = 0.673 against
+    # Q6 = 0.15, 0.633 with 0.02), and a partly ordered mono reference fakes a valley.
     quench_dt_start: float = _DEFAULTS["quench_dt_start"]
 
     def __post_init__(self) -> None:
