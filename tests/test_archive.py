@@ -391,3 +391,18 @@ def test_drift_guard_tells_roundoff_from_drift(tmp_path):
     assert _differences(archived, other_cpu) != []  # not bit for bit
     assert _differences(archived, other_cpu, ROUNDOFF_RTOL) == []
     assert [d.split()[0] for d in _differences(archived, drifted, ROUNDOFF_RTOL)] == ["phi_j"]
+
+
+def test_engine_digest_is_the_source_part_in_one_value(tmp_path):
+    # What the bench caches key their engine by: a docstring edit keeps it, a code edit
+    # of the engine changes it.
+    # (the digests are cached per package folder: each edit gets its own copy)
+    before = archive.engine_digest(_package_copy(tmp_path / "a"))
+    assert len(before) == 16
+    reworded = _package_copy(tmp_path / "b")
+    _edit(reworded / "jamming" / "protocols.py", '"""Settings from a mapping;',
+          '"""Settings, reworded, from a mapping;')
+    assert archive.engine_digest(reworded) == before
+    edited = _package_copy(tmp_path / "c")
+    _edit(edited / "dem" / "forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140")
+    assert archive.engine_digest(edited) != before

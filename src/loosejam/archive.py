@@ -292,6 +292,17 @@ def source_digests(root: str | Path | None = None) -> dict[str, str]:
     return dict(_source_digests(str(root.resolve())))
 
 
+def engine_digest(root: str | Path | None = None) -> str:
+    """16 hex digits of part (a): the normalised packing-engine source as one digest.
+
+    What a benchmark cache entry keys its engine by (``loosejam.bench``): comments,
+    docstrings and code outside the engine do not change it, any edit of the engine's
+    code does. ``root`` as in :func:`source_digests` (whose errors it raises).
+    """
+    text = json.dumps(source_digests(root), sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
 # --------------------------------------------------------------------------------------
 # (b)-(d) and the key
 # --------------------------------------------------------------------------------------

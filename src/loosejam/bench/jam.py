@@ -47,8 +47,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..archive import engine_digest
 from ..config import parse_overrides
-from ..io import source_hash
 from ..jamming.job import jam_packing
 from ..jamming.protocols import ProtocolSettings, settings_read
 from . import plain_text
@@ -153,7 +153,8 @@ def cached_json(cache, record: dict, compute) -> dict:
 
     ``cache`` None: always compute, store nothing. The file is ``<sha256(record)>.json``
     holding {"packing": record, "sample": result}: a killed run leaves no half-written
-    entry, and a changed source hash or setting is a new key (rerun, not reused).
+    entry, and a changed engine (:func:`loosejam.archive.engine_digest`, comments and
+    docstrings aside) or setting is a new key (rerun, not reused).
     """
     if cache is None:
         return compute()
@@ -214,10 +215,10 @@ def compare(points, seeds, n, protocols=DEFAULT_COMPARE, jobs=1,
     ``bisect_tol`` overrides the bisection's tolerance (default ``ProtocolSettings``'s);
     its trials do not depend on it, so a looser one is the prefix of a tighter run.
     ``cache``: a folder that makes the comparison resumable; each finished packing is
-    stored there (one JSON file, keyed by start, settings and the engine's source hash)
+    stored there (one JSON file, keyed by start, settings and the engine digest)
     and read back instead of rerun, so a long comparison can be finished in several runs.
     """
-    source = source_hash() if cache is not None else ""
+    source = engine_digest() if cache is not None else ""
     variants = dict(PROTOCOL_VARIANTS)
     if bisect_tol is not None:
         variants["bisect"] = {**variants["bisect"], "bisect_tol": bisect_tol}

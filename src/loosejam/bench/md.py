@@ -43,8 +43,8 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import numpy as np
 
+from ..archive import engine_digest
 from ..config import parse_overrides
-from ..io import source_hash
 from ..jamming.dynamic import compress, crossing_phi, knee_phi, md_outcomes, overlaps
 from ..jamming.packing import composition, initial_state, set_phi
 from ..jamming.protocols import Driver, ProtocolSettings
@@ -207,7 +207,7 @@ def run(points, seeds, n, rates, values=None, jobs=1, cache=None, naive=False) -
     Returns rate_change_slowest (see the module docstring); NaN with one rate.
     """
     values = dict(values or {})
-    source = source_hash()
+    source = engine_digest()
     tasks = [(p, s, r) for r in sorted(rates) for p in points for s in seeds]  # slowest first
     records = {}
     if jobs == 1:
