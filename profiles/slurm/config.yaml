@@ -19,7 +19,7 @@ default-resources:               # every rule's, unless set-resources says other
   mem_mb: 1000                   # MB; ample for theory and figures
   cpus_per_task: 1               # every rule is single-threaded (threads: 1)
 set-resources:           # per rule, sized from the benchmark files (docs/pipeline.md, "Sizing")
-  jam:                   # one packing. N = 5000: 40-95 CPU s, 60-125 s wall, 257 MB peak
+  jam:                   # one packing. N = 5000: 31-99 CPU s, 259-295 MB peak
     runtime: 5           # minutes: 2.4x the slowest packing measured; scale with N
     mem_mb: 1000         # 4x the measured peak
   aggregate:             # reads every packing once (205 files at the default grid)
