@@ -20,8 +20,8 @@ default-resources:               # every rule's, unless set-resources says other
   cpus_per_task: 1               # every rule is single-threaded (threads: 1)
 set-resources:           # per rule, sized from the benchmark files (docs/pipeline.md, "Sizing")
   jam:                   # one packing. N = 5000: 31-99 CPU s, 259-295 MB peak
-    runtime: 5           # minutes: 2.4x the slowest packing measured; scale with N
-    mem_mb: 1000         # 4x the measured peak
+    runtime: 5           # minutes: 3x the slowest packing measured; scale with N
+    mem_mb: 1000         # 3.4x the measured peak
   aggregate:             # reads every packing once (205 files at the default grid)
     runtime: 10          # minutes
     mem_mb: 2000         # MB; it opens every packing, Figure 2's with positions
