@@ -4,6 +4,8 @@
 # {OUT}/robustness/<protocol>/: an interrupted run resumes, finished packings are kept.
 # paper_md_z6 and paper_md_knee come from ONE damped compression (rule robustness_md).
 
+import json
+
 from loosejam.jamming.protocols import ProtocolSettings, settings_read
 
 ROBUSTNESS = config["robustness"]
@@ -12,6 +14,12 @@ ROBUSTNESS_BASE = {"law": config["simulation"]["law"],
                    **ROBUSTNESS["protocol_settings"]}
 ROBUSTNESS_RUN = "n~{n}_Rr~{Rr}_Xs~{Xs}_seed~{seed}"
 ROBUSTNESS_MD = ("paper_md_z6", "paper_md_knee")
+
+
+def robustness_spec(wc, settings) -> str:
+    """The command's SPEC_JSON: the packing's (N, R_r, X_s, seed) and its settings."""
+    job = {"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs), "seed": int(wc.seed)}
+    return json.dumps({"job": job, "settings": settings}, sort_keys=True)
 
 
 # Every packing file of the design, (point, protocol, seed) order.
@@ -36,10 +44,8 @@ rule robustness_jam:
         protocol="extrapolate|bisect|paper_z6",
     params:
         # only what the protocol reads: tuning the md_* knobs reruns no packing of these
-        settings=lambda wc: settings_read(
-            ProtocolSettings.from_mapping({**ROBUSTNESS_BASE, "protocol": wc.protocol})),
-        job=lambda wc: {"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
-                        "seed": int(wc.seed)},
+        spec=lambda wc: robustness_spec(wc, settings_read(
+            ProtocolSettings.from_mapping({**ROBUSTNESS_BASE, "protocol": wc.protocol}))),
         source=SOURCE,
     log:
         f"{OUT}/logs/robustness/{{protocol}}/{ROBUSTNESS_RUN}.log",
@@ -47,8 +53,11 @@ rule robustness_jam:
     resources:
         mem_mb=1000,
         runtime=120,
-    script:
-        "../scripts/robustness_jam.py"
+    # shell:, not script:: a script: job whose script is newer than its output reruns,
+    # and in a fresh clone every committed packing's is (see the jam rule)
+    shell:
+        "NUMBA_NUM_THREADS={threads} python scripts/robustness_jam.py {params.spec:q} "
+        "{output:q} 2> {log:q}"
 
 
 rule robustness_md:
@@ -56,9 +65,7 @@ rule robustness_md:
         paper_md_z6=f"{OUT}/robustness/paper_md_z6/{ROBUSTNESS_RUN}.nc",
         paper_md_knee=f"{OUT}/robustness/paper_md_knee/{ROBUSTNESS_RUN}.nc",
     params:
-        settings=ROBUSTNESS_BASE,
-        job=lambda wc: {"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
-                        "seed": int(wc.seed)},
+        spec=lambda wc: robustness_spec(wc, ROBUSTNESS_BASE),
         source=SOURCE,
     log:
         f"{OUT}/logs/robustness/paper_md/{ROBUSTNESS_RUN}.log",
@@ -66,8 +73,9 @@ rule robustness_md:
     resources:
         mem_mb=1000,
         runtime=120,
-    script:
-        "../scripts/robustness_md.py"
+    shell:
+        "NUMBA_NUM_THREADS={threads} python scripts/robustness_md.py {params.spec:q} "
+        "{output.paper_md_z6:q} {output.paper_md_knee:q} 2> {log:q}"
 
 
 rule robustness_aggregate:

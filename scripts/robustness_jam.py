@@ -1,16 +1,24 @@
-"""Snakemake script: one packing of the robustness study (extrapolate, bisect, paper_z6)."""
+"""The robustness_jam rule's command: one packing of the robustness study (extrapolate,
+bisect, paper_z6) -> results/robustness/<protocol>/...nc.
 
-import os
+    python scripts/robustness_jam.py SPEC_JSON OUT
+
+SPEC_JSON: {"job": {"n", "Rr", "Xs", "seed"}, "settings": {...}} (rules/robustness.smk).
+Run by ``shell:``, not ``script:``: Snakemake reruns a ``script:`` job whose script is
+newer than its output, which in a fresh clone is every committed packing (as for
+scripts/jam.py). Snakemake sets NUMBA_NUM_THREADS in the command, before numba is
+imported. Progress lines go to stderr (the rule's log).
+"""
+
+import json
 import sys
-
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # noqa: F821
 
 from loosejam.io import write_dataset
 from loosejam.jamming import ProtocolSettings, jam_dataset, jam_packing
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
-    job = snakemake.params.job  # noqa: F821
-    settings = ProtocolSettings.from_mapping(dict(snakemake.params.settings))  # noqa: F821
-    result = jam_packing(job["Rr"], job["Xs"], job["seed"], job["n"], settings, progress=log)
-    write_dataset(jam_dataset(result), snakemake.output[0])  # noqa: F821
+spec = json.loads(sys.argv[1])
+job = spec["job"]
+settings = ProtocolSettings.from_mapping(spec["settings"])
+result = jam_packing(job["Rr"], job["Xs"], job["seed"], job["n"], settings,
+                     progress=sys.stderr)
+write_dataset(jam_dataset(result), sys.argv[2])

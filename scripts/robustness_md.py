@@ -1,20 +1,22 @@
-"""Snakemake script: both damped-compression packings (paper_md_z6, paper_md_knee) of one
-(R_r, X_s, seed) of the robustness study, from one compression."""
+"""The robustness_md rule's command: both damped-compression packings (paper_md_z6,
+paper_md_knee) of one (R_r, X_s, seed) of the robustness study, from one compression.
 
-import os
+    python scripts/robustness_md.py SPEC_JSON OUT_Z6 OUT_KNEE
+
+SPEC_JSON as for scripts/robustness_jam.py; run by ``shell:`` for the same reason.
+"""
+
+import json
 import sys
-
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # noqa: F821
 
 from loosejam.io import write_dataset
 from loosejam.jamming import ProtocolSettings, jam_dataset
 from loosejam.jamming.dynamic import jam_md_packings
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
-    job = snakemake.params.job  # noqa: F821
-    settings = ProtocolSettings.from_mapping(dict(snakemake.params.settings))  # noqa: F821
-    results = jam_md_packings(job["Rr"], job["Xs"], job["seed"], job["n"], settings,
-                              progress=log)
-    for name, result in results.items():
-        write_dataset(jam_dataset(result), getattr(snakemake.output, name))  # noqa: F821
+spec = json.loads(sys.argv[1])
+job = spec["job"]
+settings = ProtocolSettings.from_mapping(spec["settings"])
+results = jam_md_packings(job["Rr"], job["Xs"], job["seed"], job["n"], settings,
+                          progress=sys.stderr)
+for name, out in zip(("paper_md_z6", "paper_md_knee"), sys.argv[2:4]):
+    write_dataset(jam_dataset(results[name]), out)

@@ -106,3 +106,16 @@ def test_figure_exists(robustness_run):
     figures = robustness_run / "results_ci" / "figures"
     for ext in ("pdf", "png"):
         assert (figures / f"robustness.{ext}").stat().st_size > 1000
+
+
+def test_a_fresh_clone_keeps_the_committed_packings(robustness_run):
+    # A clone has no Snakemake metadata and gives every file the clone's mtime, in no
+    # particular order: the scripts may be newer than the committed packings. Neither
+    # may make Snakemake rerun them (a script: rule would: "Code has changed").
+    shutil.rmtree(robustness_run / ".snakemake" / "metadata", ignore_errors=True)
+    for script in ("robustness_jam.py", "robustness_md.py"):
+        (robustness_run / "scripts" / script).touch()
+    done = snakemake(robustness_run, "robustness", "-n", *CONFIGS, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    jobs = job_counts(done.stdout + done.stderr)
+    assert not {"robustness_jam", "robustness_md"} & set(jobs), done.stdout[-2000:]
