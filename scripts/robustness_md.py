@@ -18,5 +18,5 @@ job = spec["job"]
 settings = ProtocolSettings.from_mapping(spec["settings"])
 results = jam_md_packings(job["Rr"], job["Xs"], job["seed"], job["n"], settings,
                           progress=sys.stderr)
-for name, out in zip(("paper_md_z6", "paper_md_knee"), sys.argv[2:4]):
+for name, out in zip(("paper_md_z6", "paper_md_knee"), sys.argv[2:4], strict=True):
     write_dataset(jam_dataset(results[name]), out)
