@@ -16,12 +16,6 @@ ROBUSTNESS_RUN = "n~{n}_Rr~{Rr}_Xs~{Xs}_seed~{seed}"
 ROBUSTNESS_MD = ("paper_md_z6", "paper_md_knee")
 
 
-def robustness_spec(wc, settings) -> str:
-    """The command's SPEC_JSON: the packing's (N, R_r, X_s, seed) and its settings."""
-    job = {"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs), "seed": int(wc.seed)}
-    return json.dumps({"job": job, "settings": settings}, sort_keys=True)
-
-
 # Every packing file of the design, (point, protocol, seed) order.
 ROBUSTNESS_PACKINGS = [
     f"{OUT}/robustness/{protocol}/n~{ROBUSTNESS['n_particles']}_Rr~{float(p['size_ratio'])}_"
@@ -44,8 +38,10 @@ rule robustness_jam:
         protocol="extrapolate|bisect|paper_z6",
     params:
         # only what the protocol reads: tuning the md_* knobs reruns no packing of these
-        spec=lambda wc: robustness_spec(wc, settings_read(
-            ProtocolSettings.from_mapping({**ROBUSTNESS_BASE, "protocol": wc.protocol}))),
+        settings=lambda wc: json.dumps(settings_read(ProtocolSettings.from_mapping(
+            {**ROBUSTNESS_BASE, "protocol": wc.protocol})), sort_keys=True),
+        job=lambda wc: json.dumps({"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
+                                   "seed": int(wc.seed)}),
         source=SOURCE,
     log:
         f"{OUT}/logs/robustness/{{protocol}}/{ROBUSTNESS_RUN}.log",
@@ -56,8 +52,8 @@ rule robustness_jam:
     # shell:, not script:: a script: job whose script is newer than its output reruns,
     # and in a fresh clone every committed packing's is (see the jam rule)
     shell:
-        "NUMBA_NUM_THREADS={threads} python scripts/robustness_jam.py {params.spec:q} "
-        "{output:q} 2> {log:q}"
+        "NUMBA_NUM_THREADS={threads} python scripts/robustness_jam.py {params.job:q} "
+        "{params.settings:q} {output:q} 2> {log:q}"
 
 
 rule robustness_md:
@@ -65,7 +61,9 @@ rule robustness_md:
         paper_md_z6=f"{OUT}/robustness/paper_md_z6/{ROBUSTNESS_RUN}.nc",
         paper_md_knee=f"{OUT}/robustness/paper_md_knee/{ROBUSTNESS_RUN}.nc",
     params:
-        spec=lambda wc: robustness_spec(wc, ROBUSTNESS_BASE),
+        settings=json.dumps(ROBUSTNESS_BASE, sort_keys=True),
+        job=lambda wc: json.dumps({"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
+                                   "seed": int(wc.seed)}),
         source=SOURCE,
     log:
         f"{OUT}/logs/robustness/paper_md/{ROBUSTNESS_RUN}.log",
@@ -74,8 +72,8 @@ rule robustness_md:
         mem_mb=1000,
         runtime=120,
     shell:
-        "NUMBA_NUM_THREADS={threads} python scripts/robustness_md.py {params.spec:q} "
-        "{output.paper_md_z6:q} {output.paper_md_knee:q} 2> {log:q}"
+        "NUMBA_NUM_THREADS={threads} python scripts/robustness_md.py {params.job:q} "
+        "{params.settings:q} {output.paper_md_z6:q} {output.paper_md_knee:q} 2> {log:q}"
 
 
 rule robustness_aggregate:

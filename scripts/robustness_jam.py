@@ -1,9 +1,10 @@
 """The robustness_jam rule's command: one packing of the robustness study (extrapolate,
 bisect, paper_z6) -> results/robustness/<protocol>/...nc.
 
-    python scripts/robustness_jam.py SPEC_JSON OUT
+    python scripts/robustness_jam.py JOB_JSON SETTINGS_JSON OUT
 
-SPEC_JSON: {"job": {"n", "Rr", "Xs", "seed"}, "settings": {...}} (rules/robustness.smk).
+JOB_JSON: {"n", "Rr", "Xs", "seed"}; SETTINGS_JSON: the ProtocolSettings fields
+(rules/robustness.smk).
 Run by ``shell:``, not ``script:``: Snakemake reruns a ``script:`` job whose script is
 newer than its output, which in a fresh clone is every committed packing (as for
 scripts/jam.py). Snakemake sets NUMBA_NUM_THREADS in the command, before numba is
@@ -16,9 +17,8 @@ import sys
 from loosejam.io import write_dataset
 from loosejam.jamming import ProtocolSettings, jam_dataset, jam_packing
 
-spec = json.loads(sys.argv[1])
-job = spec["job"]
-settings = ProtocolSettings.from_mapping(spec["settings"])
+job = json.loads(sys.argv[1])
+settings = ProtocolSettings.from_mapping(json.loads(sys.argv[2]))
 result = jam_packing(job["Rr"], job["Xs"], job["seed"], job["n"], settings,
                      progress=sys.stderr)
-write_dataset(jam_dataset(result), sys.argv[2])
+write_dataset(jam_dataset(result), sys.argv[3])

@@ -1,9 +1,9 @@
 """The robustness_md rule's command: both damped-compression packings (paper_md_z6,
 paper_md_knee) of one (R_r, X_s, seed) of the robustness study, from one compression.
 
-    python scripts/robustness_md.py SPEC_JSON OUT_Z6 OUT_KNEE
+    python scripts/robustness_md.py JOB_JSON SETTINGS_JSON OUT_Z6 OUT_KNEE
 
-SPEC_JSON as for scripts/robustness_jam.py; run by ``shell:`` for the same reason.
+The arguments as for scripts/robustness_jam.py; run by ``shell:`` for the same reason.
 """
 
 import json
@@ -13,10 +13,9 @@ from loosejam.io import write_dataset
 from loosejam.jamming import ProtocolSettings, jam_dataset
 from loosejam.jamming.dynamic import jam_md_packings
 
-spec = json.loads(sys.argv[1])
-job = spec["job"]
-settings = ProtocolSettings.from_mapping(spec["settings"])
+job = json.loads(sys.argv[1])
+settings = ProtocolSettings.from_mapping(json.loads(sys.argv[2]))
 results = jam_md_packings(job["Rr"], job["Xs"], job["seed"], job["n"], settings,
                           progress=sys.stderr)
-for name, out in zip(("paper_md_z6", "paper_md_knee"), sys.argv[2:4], strict=True):
+for name, out in zip(("paper_md_z6", "paper_md_knee"), sys.argv[3:5], strict=True):
     write_dataset(jam_dataset(results[name]), out)
