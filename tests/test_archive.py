@@ -406,3 +406,27 @@ def test_engine_digest_is_the_source_part_in_one_value(tmp_path):
     edited = _package_copy(tmp_path / "c")
     _edit(edited / "dem" / "forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140")
     assert archive.engine_digest(edited) != before
+
+
+def test_the_md_cache_key_follows_the_bench_records_code_the_archive_key_does_not(tmp_path):
+    # loosejam bench md caches records that its own functions compute (the recounts at
+    # other contact thresholds, ...) from the damped compression: its key names them
+    # through ``extra``; the archive's key does not depend on them.
+    from loosejam.bench.md import MD_SOURCE
+
+    base = _package_copy(tmp_path / "a")
+    plain, md = archive.engine_digest(base), archive.engine_digest(base, extra=MD_SOURCE)
+    assert md != plain
+    edited = _package_copy(tmp_path / "b")
+    _edit(edited / "bench" / "md.py", 'THRESHOLD_FACTORS = {"h/10": 0.1, "h*10": 10.0}',
+          'THRESHOLD_FACTORS = {"h/10": 0.2, "h*10": 10.0}')
+    assert archive.engine_digest(edited) == plain
+    assert archive.engine_digest(edited, extra=MD_SOURCE) != md
+    # the damped compression itself is in both (protocols.py imports jamming/dynamic.py)
+    compression = _package_copy(tmp_path / "c")
+    _edit(compression / "jamming" / "dynamic.py",
+          "KNEE_FRACTIONS = (0.02, 0.05, 0.1, 0.2, 0.3)", "KNEE_FRACTIONS = (0.02, 0.05, 0.1)")
+    assert archive.engine_digest(compression) != plain
+    assert archive.engine_digest(compression, extra=MD_SOURCE) != md
+    with pytest.raises(KeyError):
+        archive.engine_digest(base, extra=[("loosejam.bench.md", "no_such_function")])

@@ -249,11 +249,12 @@ def _function_closure(pkg: _Package, module: str, function: str):
 
 
 @lru_cache(maxsize=8)
-def _source_digests(root: str) -> tuple[tuple[str, str], ...]:
+def _source_digests(root: str, functions: tuple[tuple[str, str], ...] = ENTRY_FUNCTIONS
+                    ) -> tuple[tuple[str, str], ...]:
     pkg = _Package(Path(root))
     start: list[tuple[str, set | None]] = [(m, None) for m in ENTRY_MODULES]
     entries: dict[str, str] = {}
-    for module, function in ENTRY_FUNCTIONS:
+    for module, function in functions:
         taken, imports = _function_closure(pkg, module, function)
         start += _imports(pkg, module, imports)
         entries[f"{pkg.rel(module)}:{function}"] = _digest(
@@ -280,26 +281,34 @@ def _variables(pkg: _Package) -> dict[str, dict[str, str]]:
     raise KeyError("loosejam.io.VARIABLES is not a literal dict")
 
 
-def source_digests(root: str | Path | None = None) -> dict[str, str]:
+def source_digests(root: str | Path | None = None,
+                   extra: Sequence[tuple[str, str]] = ()) -> dict[str, str]:
     """Part (a) of the key: {package-relative file[:entry]: 16-hex digest} of the
     normalised (comment- and docstring-free) source that decides a packing.
 
     ``root``: the folder of loosejam's ``__init__.py`` (default: the imported one).
-    Raises KeyError if an entry of ``ENTRY_FUNCTIONS`` no longer exists,
-    FileNotFoundError for an import that names a missing loosejam module.
+    ``extra``: more (module, function) entries hashed with ``ENTRY_FUNCTIONS`` (with
+    their import closures), for code that is not the packing job's, such as the damped
+    compression of ``loosejam bench md``; the archive key uses none.
+    Raises KeyError if an entry no longer exists, FileNotFoundError for an import that
+    names a missing loosejam module.
     """
     root = Path(__file__).parent if root is None else Path(root)
-    return dict(_source_digests(str(root.resolve())))
+    functions = ENTRY_FUNCTIONS + tuple((str(m), str(f)) for m, f in extra
+                                        if (m, f) not in ENTRY_FUNCTIONS)
+    return dict(_source_digests(str(root.resolve()), functions))
 
 
-def engine_digest(root: str | Path | None = None) -> str:
+def engine_digest(root: str | Path | None = None,
+                  extra: Sequence[tuple[str, str]] = ()) -> str:
     """16 hex digits of part (a): the normalised packing-engine source as one digest.
 
     What a benchmark cache entry keys its engine by (``loosejam.bench``): comments,
     docstrings and code outside the engine do not change it, any edit of the engine's
-    code does. ``root`` as in :func:`source_digests` (whose errors it raises).
+    code does. ``root``, ``extra`` as in :func:`source_digests` (whose errors it raises):
+    a cache of runs outside the packing job names their entry functions in ``extra``.
     """
-    text = json.dumps(source_digests(root), sort_keys=True)
+    text = json.dumps(source_digests(root, extra), sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

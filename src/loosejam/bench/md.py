@@ -58,6 +58,10 @@ STOPS = ("z6", "knee", "naive_z6", "naive_knee", "z6_h/10", "z6_h*10", "knee_h/1
 NAIVE_STOPS = ("naive_z6", "naive_knee")
 #: the factors of the contact threshold h_min recounted on the same probes.
 THRESHOLD_FACTORS = {"h/10": 0.1, "h*10": 10.0}
+#: entries of the cache key's engine beyond the packing job's source (which already
+#: holds jamming/dynamic.py): the functions that compute a cached record, so that an
+#: edit of a recount or a stop's definition here is a new key, not a stale hit.
+MD_SOURCE = (("loosejam.bench.md", "compression_record"), ("loosejam.bench.md", "naive_record"))
 
 
 def _curve(trace, h_min: float) -> tuple[np.ndarray, np.ndarray]:
@@ -207,7 +211,7 @@ def run(points, seeds, n, rates, values=None, jobs=1, cache=None, naive=False) -
     Returns rate_change_slowest (see the module docstring); NaN with one rate.
     """
     values = dict(values or {})
-    source = engine_digest()
+    source = engine_digest(extra=MD_SOURCE) if cache is not None else ""
     tasks = [(p, s, r) for r in sorted(rates) for p in points for s in seeds]  # slowest first
     records = {}
     if jobs == 1:
