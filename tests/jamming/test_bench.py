@@ -33,6 +33,15 @@ def test_cli_rejects_bad_jobs(capsys):
     assert "--jobs must be >= 1, got 0" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("flag, value", [("--seeds", "1..8"), ("--points", "0.9")])
+def test_cli_rejects_a_malformed_list_before_any_work(capsys, flag, value):
+    with pytest.raises(SystemExit) as exit_info:
+        bench.main(["compare", flag, value])
+    assert exit_info.value.code == 2  # argparse's usage error, not a traceback
+    err = capsys.readouterr().err
+    assert "--seeds/--points" in err and "study=" not in err
+
+
 def test_bisect_tol_is_passed_to_the_bisection(capsys):
     bench.compare([(1.0, 0.0)], [1], 32, ("bisect",), bisect_tol=1e-3)
     out = capsys.readouterr().out

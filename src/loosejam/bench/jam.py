@@ -356,7 +356,12 @@ def main(argv: list[str] | None = None) -> None:
     n_default, seeds_default = DEFAULT_RUN.get(args.study, (1000, "1,2,3,4,5,6,7,8"))
     args.n = n_default if args.n is None else args.n
     args.seeds = seeds_default if args.seeds is None else args.seeds
-    seeds = [int(s) for s in args.seeds.split(",")]
+    try:
+        seeds = [int(s) for s in args.seeds.split(",")]
+        points = _points(args.points)
+    except ValueError as err:
+        parser.error(f"--seeds/--points: {err} (seeds: a comma list of integers; "
+                     "points: mono or R_r:X_s, comma separated)")
     print(f"study={args.study} n={args.n} seeds={seeds}", file=sys.stderr)
     if args.study == "compare":
         unknown = set(args.protocols.split(",")) - set(PROTOCOL_VARIANTS)
@@ -366,11 +371,11 @@ def main(argv: list[str] | None = None) -> None:
             parser.error(f"--jobs must be >= 1, got {args.jobs}")
         if args.bisect_tol is not None and not args.bisect_tol > 0:
             parser.error(f"--bisect-tol must be > 0, got {args.bisect_tol}")
-        compare(_points(args.points), seeds, args.n, tuple(args.protocols.split(",")),
+        compare(points, seeds, args.n, tuple(args.protocols.split(",")),
                 args.jobs, args.bisect_tol, args.cache)
         return
     if not args.set:
-        STUDIES[args.study](_points(args.points), seeds, args.n)
+        STUDIES[args.study](points, seeds, args.n)
         return
     if args.study not in ("cost", "physics", "evals"):
         parser.error(f"--set applies to cost, physics and evals, not {args.study}")
@@ -379,7 +384,7 @@ def main(argv: list[str] | None = None) -> None:
         ProtocolSettings(**settings)  # a bad field or value fails before any work
     except (TypeError, ValueError) as err:
         parser.error(f"--set: {err}")
-    STUDIES[args.study](_points(args.points), seeds, args.n, settings)
+    STUDIES[args.study](points, seeds, args.n, settings)
 
 
 if __name__ == "__main__":
