@@ -8,6 +8,9 @@ Two panels, read from the dataset (no statistic is computed here):
     ones, per protocol: an ordered mono reference is the one mechanism that would
     make near-mono binaries look looser.
 
+One legend above both panels names the protocols (their colours are shared), the
+paper's band and the two markers of (b).
+
 Imports: matplotlib and xarray only (figures import neither dem nor theory).
 """
 
@@ -36,7 +39,7 @@ def figure_robustness(ds: xr.Dataset):
     protocols = [str(p) for p in ds["protocol"].values]
     points = list(range(1, ds.sizes["point"]))
     with house_style():
-        fig, (ax, bx) = plt.subplots(1, 2, figsize=(FULL_WIDTH, 0.42 * FULL_WIDTH))
+        fig, (ax, bx) = plt.subplots(1, 2, figsize=(FULL_WIDTH, 0.46 * FULL_WIDTH))
         width = 0.8 / max(len(protocols), 1)
         for q, protocol in enumerate(protocols):
             x = np.arange(len(points)) + (q - 0.5 * (len(protocols) - 1)) * width
@@ -46,14 +49,14 @@ def figure_robustness(ds: xr.Dataset):
                         lw=0.9, color=PALETTE[q % len(PALETTE)], label=protocol)
         ax.axhline(0.0, color="0.3", lw=0.7)
         ax.axhspan(paper - paper_sd, paper + paper_sd, color="0.85", lw=0)
-        ax.axhline(paper, color="0.2", ls="--", lw=0.8, label=f"paper, {paper:g}")
+        ax.axhline(paper, color="0.2", ls="--", lw=0.8,
+                   label=f"paper, {paper:g} $\\pm$ {paper_sd:g}")
         ax.set_xticks(np.arange(len(points)))
         ax.set_xticklabels([f"({float(ds['size_ratio'][k]):g}, {float(ds['x_small'][k]):g})"
                             for k in points])
         ax.set_xlabel(r"$(R_r, X_s)$")
         ax.set_ylabel(r"$\Delta\bar{\phi}^b_{RCP}$ $\pm$ 1 SE (paired by seed)")
         ax.set_title("(a)", loc="left")
-        ax.legend(fontsize="x-small", frameon=False)
         ok = ds["status"].values == 0
         frac = np.where(ok, ds["crystal_fraction"].values, np.nan)
         for q in range(len(protocols)):
@@ -69,8 +72,15 @@ def figure_robustness(ds: xr.Dataset):
         bx.set_xticklabels(protocols, rotation=20, fontsize="small")
         bx.set_ylabel("crystal-like fraction per packing")
         bx.set_title("(b)", loc="left")
-        bx.legend(fontsize="x-small", frameon=False)
-        fig.tight_layout()
+        # One legend above both panels: inside either axes it covers error bars or
+        # points wherever the data put them.
+        handles, labels = ax.get_legend_handles_labels()
+        order = [*range(1, len(handles)), 0]  # the protocols first, then the paper
+        more = bx.get_legend_handles_labels()
+        fig.legend([handles[i] for i in order] + more[0], [labels[i] for i in order] + more[1],
+                   loc="upper center", ncol=len(handles) + len(more[0]), fontsize="x-small",
+                   frameon=False, handletextpad=0.4, columnspacing=1.2)
+        fig.tight_layout(rect=(0, 0, 1, 0.92))
     return fig
 
 
