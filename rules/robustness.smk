@@ -29,6 +29,7 @@ rule robustness:
     input:
         f"{OUT}/robustness.nc",
         expand(f"{FIGURES}/robustness.{{ext}}", ext=["pdf", "png"]),
+        f"{FIGURES}/robustness.csv",
 
 
 rule robustness_jam:
@@ -98,6 +99,8 @@ rule robustness_figure:
                    category="Robustness", subcategory="PDF"),
         png=report(f"{FIGURES}/robustness.png", caption="../report/robustness.rst",
                    category="Robustness", subcategory="Figure"),
+        csv=report(f"{FIGURES}/robustness.csv", caption="../report/robustness_table.rst",
+                   category="Robustness", subcategory="Table"),
     params:
         stem=lambda wildcards, output: os.path.splitext(output.pdf)[0],
     log:

@@ -102,10 +102,20 @@ def test_tuning_the_damped_compression_reruns_only_its_packings(robustness_run):
                     "robustness": 1}, done.stdout[-2000:]
 
 
-def test_figure_exists(robustness_run):
+def test_figure_and_table_exist(robustness_run):
     figures = robustness_run / "results_ci" / "figures"
     for ext in ("pdf", "png"):
         assert (figures / f"robustness.{ext}").stat().st_size > 1000
+    # the table's rows are the dataset's Delta and SE, its head the verdict lines
+    lines = (figures / "robustness.csv").read_text().splitlines()
+    rows = [line.split(",") for line in lines if not line.startswith("#")][1:]
+    with xr.open_dataset(robustness_run / "results_ci" / "robustness.nc") as ds:
+        for line in ds.attrs["summary"].splitlines():
+            assert f"# {line}" in lines
+        assert [row[2] for row in rows[:4]] == LABELS
+        for q, row in enumerate(rows[4:]):
+            assert float(row[6]) == pytest.approx(float(ds.delta[1, q]), rel=1e-6)
+            assert float(row[7]) == pytest.approx(float(ds.delta_err[1, q]), rel=1e-6)
 
 
 def test_a_fresh_clone_keeps_the_committed_packings(robustness_run):

@@ -233,7 +233,7 @@ def apply_schema(ds: xr.Dataset) -> xr.Dataset:
 #: Sources in dem/, analysis/ and jamming/ that cannot change a packing's file.
 NOT_IN_SOURCE_HASH = frozenset(
     {"bench.py", "handwritten.py", "valley.py", "pair_correlation.py", "lattices.py",
-     "accuracy.py", "polydisperse.py"}
+     "accuracy.py", "polydisperse.py", "robustness.py"}
 )
 
 

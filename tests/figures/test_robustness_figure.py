@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pytest
 import xarray as xr
 
 from loosejam.analysis.robustness import PAPER_DELTA, PAPER_SD, summarise
 from loosejam.figures.robustness import figure_robustness
+from loosejam.figures.robustness_table import COLUMNS, write_robustness_csv
 
 PROTOCOLS = ["extrapolate", "paper_z6", "paper_md_z6", "paper_md_knee"]
 
@@ -64,3 +66,36 @@ def test_legend_sits_outside_both_panels_and_names_the_papers_band():
         assert f"{PAPER_SD:g}" in labels[len(PROTOCOLS)]
     finally:
         plt.close(fig)
+
+
+def test_table_holds_the_datasets_numbers_per_point_and_protocol(tmp_path):
+    ds = robustness_like(2)
+    ds["max_overlap"] = (("point", "protocol", "seed"), np.full(ds["phi_j"].shape, 3e-4))
+    ds["status"][1, 2, 0] = 1  # a failed packing's crystal fraction is not in the max
+    ds["crystal_fraction"][1, 2, 0] = 0.5
+    for name, values in summarise(ds["phi_j"].values, ds["status"].values).items():
+        ds[name] = (("point", "protocol"), values)
+    ds.attrs["summary"] = "extrapolate: line one\npaper_z6: line two"
+    path = write_robustness_csv(ds, tmp_path / "robustness.csv",
+                                {"git_commit": "abc", "config_sha256": "def"})
+    lines = path.read_text().splitlines()
+    comments = [line for line in lines if line.startswith("#")]
+    assert "# extrapolate: line one" in comments and "# git_commit: abc" in comments
+    header, *rows = [line.split(",") for line in lines if not line.startswith("#")]
+    assert header == list(COLUMNS)
+    assert len(rows) == ds.sizes["point"] * len(PROTOCOLS)
+    for row in rows:
+        values = dict(zip(header, row, strict=True))
+        k = int(np.flatnonzero((ds["size_ratio"].values == float(values["size_ratio"]))
+                               & (ds["x_small"].values == float(values["x_small"])))[0])
+        q = PROTOCOLS.index(values["protocol"])
+        for name in ("delta", "delta_err", "phi_j_sd", "phi_j_mean"):
+            expected = ds[name].values[k, q]
+            if np.isfinite(expected):
+                assert float(values[name]) == pytest.approx(expected, rel=1e-6)
+            else:
+                assert values[name] == "nan"
+        ok = ds["status"].values[k, q] == 0
+        assert float(values["crystal_fraction_max"]) == pytest.approx(
+            ds["crystal_fraction"].values[k, q][ok].max(), rel=1e-6)
+        assert int(values["n_ok"]) == ok.sum()

@@ -12,8 +12,10 @@ dataset with dimensions (point, protocol, seed):
   (SD/sqrt(n), the pairing removes the start's common noise if there is any),
   ``paper_depth_sigma`` = (delta - (-1.7e-3))/delta_err (how many standard errors the
   paper's valley depth lies from the measurement; positive: the paper's valley is
-  deeper than measured), ``phi_j_sd`` the per-seed SD (the paper states 1.3e-4),
-  ``n_ok``.
+  deeper than measured), ``phi_j_mean`` and ``phi_j_sd`` the per-seed mean and SD
+  (the paper states an SD of 1.3e-4), ``n_ok``;
+* the attribute ``summary``: one line per protocol (:func:`summary_lines`), the head of
+  ``figures/robustness.csv``.
 
 Units: packing fractions and Delta dimensionless; pressure eps/d_l^3.
 The mono point (first point) has delta = 0 and NaN errors by definition.
@@ -29,7 +31,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-__all__ = ["PAPER_DELTA", "PAPER_SD", "PER_PACKING", "robustness_dataset", "summarise"]
+__all__ = ["PAPER_DELTA", "PAPER_SD", "PER_PACKING", "robustness_dataset", "summarise",
+           "summary_lines"]
 
 #: the paper's valley depth Delta and the per-point s.d. it states (five samples, N = 5000).
 PAPER_DELTA = -1.7e-3
@@ -101,16 +104,44 @@ def robustness_dataset(packings: Iterable[xr.Dataset], points: Sequence[Mapping[
         f"(delta - ({PAPER_DELTA}))/delta_err: standard errors between the paper's valley "
         "depth and the measurement")
     out.attrs.update({"n_particles": int(n_particles), "paper_delta": PAPER_DELTA,
-                      "paper_sd": PAPER_SD})
+                      "paper_sd": PAPER_SD, "summary": "\n".join(summary_lines(out))})
     return out
+
+
+def summary_lines(ds: xr.Dataset) -> list[str]:
+    """One line per protocol: where Delta is resolved (beyond 2 SE) and the scatter.
+
+    ``ds``: a dataset with the per-(point, protocol) variables of :func:`summarise` and
+    the coordinate ``protocol``; point 0 is the mono reference. Ranges skip NaN (a point
+    with fewer than two paired seeds has none); a protocol without any reads "n/a".
+    """
+    def span(values: np.ndarray, fmt: str) -> str:
+        values = values[np.isfinite(values)]
+        if not values.size:
+            return "n/a"
+        return f"{values.min():{fmt}} to {values.max():{fmt}}"
+
+    lines = []
+    for q, protocol in enumerate(ds["protocol"].values):
+        delta = ds["delta"].values[1:, q]
+        err = ds["delta_err"].values[1:, q]
+        below = int(np.sum(delta + 2 * err < 0))
+        above = int(np.sum(delta - 2 * err > 0))
+        lines.append(
+            f"{protocol}: {int(ds['n_ok'].values[:, q].min())} seeds per point ok; Delta "
+            f"< -2 SE at {below} and > +2 SE at {above} of {delta.size} binary points; the "
+            f"paper's {PAPER_DELTA:g} lies "
+            f"{span(ds['paper_depth_sigma'].values[1:, q], '.1f')} SE from Delta; per-seed "
+            f"s.d. {span(ds['phi_j_sd'].values[:, q], '.1e')} (paper: {PAPER_SD:g})")
+    return lines
 
 
 def summarise(phi: np.ndarray, status: np.ndarray) -> dict[str, np.ndarray]:
     """Per-(point, protocol) statistics of phi_J[point, protocol, seed].
 
     Returns delta, delta_err, paper_depth_sigma (paired by seed; see the module
-    docstring), phi_j_sd (per-seed SD, ddof = 1) and n_ok. Point 0 is the mono
-    reference (delta 0, errors NaN). Packings with status != 0 are left out.
+    docstring), phi_j_mean and phi_j_sd (per-seed mean and SD, ddof = 1) and n_ok.
+    Point 0 is the mono reference (delta 0, errors NaN). Packings with status != 0 are left out.
     Raises ValueError unless phi and status have the same 3-D shape.
     """
     phi, status = np.asarray(phi, float), np.asarray(status)
@@ -120,13 +151,16 @@ def summarise(phi: np.ndarray, status: np.ndarray) -> dict[str, np.ndarray]:
     ok = (status == 0) & np.isfinite(phi)
     n_points, n_protocols, _ = phi.shape
     out = {name: np.full((n_points, n_protocols), np.nan)
-           for name in ("delta", "delta_err", "paper_depth_sigma", "phi_j_sd")}
+           for name in ("delta", "delta_err", "paper_depth_sigma", "phi_j_mean",
+                        "phi_j_sd")}
     out["n_ok"] = ok.sum(axis=2).astype(np.int64)
     for q in range(n_protocols):
         mono_ok = ok[0, q]
         mono_mean = phi[0, q][mono_ok].mean() if mono_ok.any() else math.nan
         for k in range(n_points):
             good = ok[k, q]
+            if good.any():
+                out["phi_j_mean"][k, q] = phi[k, q][good].mean()
             if good.sum() >= 2:
                 out["phi_j_sd"][k, q] = phi[k, q][good].std(ddof=1)
             if k == 0:
@@ -147,7 +181,7 @@ def summarise(phi: np.ndarray, status: np.ndarray) -> dict[str, np.ndarray]:
 
 def table(ds: xr.Dataset) -> list[dict[str, Any]]:
     """Rows (size_ratio, x_small, protocol, delta, delta_err, paper_depth_sigma,
-    phi_j_sd, n_ok) of a robustness dataset, for logs and docs."""
+    phi_j_mean, phi_j_sd, n_ok) of a robustness dataset, for the aggregate's log."""
     rows = []
     for k in range(ds.sizes["point"]):
         for q, protocol in enumerate(ds["protocol"].values):
@@ -155,7 +189,7 @@ def table(ds: xr.Dataset) -> list[dict[str, Any]]:
                 "size_ratio": float(ds["size_ratio"][k]), "x_small": float(ds["x_small"][k]),
                 "protocol": str(protocol),
                 **{name: float(ds[name][k, q]) for name in
-                   ("delta", "delta_err", "paper_depth_sigma", "phi_j_sd")},
+                   ("delta", "delta_err", "paper_depth_sigma", "phi_j_mean", "phi_j_sd")},
                 "n_ok": int(ds["n_ok"][k, q]),
             })
     return rows

@@ -15,6 +15,8 @@ and Keywords and into PNG text chunks.
 from __future__ import annotations
 
 import hashlib
+import os
+import tempfile
 from collections.abc import Mapping
 from contextlib import contextmanager
 from pathlib import Path
@@ -150,3 +152,23 @@ def save(fig, stem: str | Path, provenance: Mapping[str, str]) -> list[Path]:
         fig.savefig(png, metadata=png_meta, dpi=DPI)
     plt.close(fig)
     return [pdf, png]
+
+
+def write_text_lines(path: str | Path, lines: list[str]) -> Path:
+    """Write ``lines`` (LF-terminated) to ``path`` atomically, mode 0644; returns the path.
+
+    A crash leaves either the old file or the new one, never half a table. Raises
+    OSError as the file system does.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="\n") as handle:
+            handle.write("\n".join(lines) + "\n")
+        os.chmod(tmp, 0o644)  # mkstemp makes it private; a table is a shared product
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

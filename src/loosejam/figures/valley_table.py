@@ -8,13 +8,13 @@ Numbers in a fixed format, so the file is byte-stable across reruns.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
+
+from .style import write_text_lines
 
 COLUMNS = ("Rr", "Xs", "phi_s", "n_seeds", "delta", "delta_err", "t_stat", "p_value",
            "significant")
@@ -42,8 +42,6 @@ def valley_rows(verdict: xr.Dataset) -> list[list[str]]:
 def write_valley_csv(verdict: xr.Dataset, path: str | Path, provenance: Mapping[str, str],
                      summary: str = "") -> Path:
     """Write the verdict table to ``path`` atomically; returns the path."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     lines = ["# loosejam valley verdict: Delta = (phi_J - phi_J^mono)/phi_J^mono (Eq. 13) "
              "per grid point; SE from the seeds; Welch t-test against the mono packings; "
              "significant = |Delta| > 2 SE",
@@ -52,9 +50,4 @@ def write_valley_csv(verdict: xr.Dataset, path: str | Path, provenance: Mapping[
     lines += [f"# {line}" for line in summary.splitlines()]
     lines.append(",".join(COLUMNS))
     lines += [",".join(row) for row in valley_rows(verdict)]
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    with os.fdopen(fd, "w", newline="\n") as handle:
-        handle.write("\n".join(lines) + "\n")
-    os.chmod(tmp, 0o644)  # mkstemp makes it private; the table is a shared product
-    os.replace(tmp, path)
-    return path
+    return write_text_lines(path, lines)
