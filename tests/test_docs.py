@@ -190,3 +190,25 @@ def test_readme_verdict_quotes_the_committed_valley_table():
     expected += [f"{_short(float(s[1]))}", f"mono phi_J = {s[2]}"]
     for text in expected:
         assert text in flat, f"README verdict lacks {text!r} (figures/valley.csv: {valley})"
+
+
+def test_readme_verdict_quotes_the_committed_robustness_table():
+    # The verdict's per-protocol numbers are the robustness study's (figures/robustness.csv,
+    # header lines written from results/robustness.nc): a rerun with a stale README fails.
+    pattern = re.compile(
+        r"# (\w+): (\d+) seeds per point ok; Delta < -2 SE at (\d+) and > \+2 SE at (\d+) of "
+        r"(\d+) binary points; the paper's \S+ lies (\S+) to (\S+) SE from Delta; per-seed "
+        r"s\.d\. (\S+) to (\S+) \(paper")
+    header = (ROOT / "figures" / "robustness.csv").read_text().splitlines()
+    found = [m for m in map(pattern.match, header) if m]
+    assert [m[1] for m in found] == ["extrapolate", "paper_z6", "paper_md_z6", "paper_md_knee"]
+    verdict = README.read_text().split("## Verdict", 1)[1].split("\n## ", 1)[0]
+    flat = " ".join(verdict.split())
+    for m in found:
+        part = flat.split(f"`{m[1]}`", 1)[1]
+        part = part.split("`", 1)[0]
+        seen = "no valley" if m[3] == "0" else "a valley"
+        for text in (f"{m[2]} seeds", seen, f"below -2 SE at {m[3]} of {m[5]}",
+                     f"above +2 SE at {m[4]} of {m[5]}", f"{m[6]} to {m[7]} SE",
+                     f"s.d. {_short(float(m[8]))} to {_short(float(m[9]))}"):
+            assert text in part, f"README verdict on {m[1]} lacks {text!r}"

@@ -23,6 +23,7 @@ The mono point (first point) has delta = 0 and NaN errors by definition.
 
 from __future__ import annotations
 
+import functools
 import math
 import sys
 from collections.abc import Iterable, Mapping, Sequence
@@ -31,8 +32,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-__all__ = ["PAPER_DELTA", "PAPER_SD", "PER_PACKING", "robustness_dataset", "summarise",
-           "summary_lines"]
+__all__ = ["PAPER_DELTA", "PAPER_SD", "PER_PACKING", "describe", "robustness_dataset",
+           "summarise", "summary_lines"]
 
 #: the paper's valley depth Delta and the per-point s.d. it states (five samples, N = 5000).
 PAPER_DELTA = -1.7e-3
@@ -136,6 +137,54 @@ def summary_lines(ds: xr.Dataset) -> list[str]:
     return lines
 
 
+def _span(d: xr.Dataset, name: str, fmt: str = ".2g") -> str:
+    v = d[name].values
+    return f"{np.nanmin(v):{fmt}} to {np.nanmax(v):{fmt}}"
+
+
+def describe(ds: xr.Dataset) -> list[str]:
+    """The per-protocol facts behind the verdict's prose, one line per protocol.
+
+    Per protocol, over all packings: status values, largest Q6 and crystal-like fraction
+    (%), the mean crystal-like fraction of the mono and of the binary packings (%), the
+    mono packings' correlation of phi_J with the crystal-like fraction and its slope (a
+    least-squares line; NaN with fewer than three mono packings or no spread), the
+    ranges of pressure (eps/d_l^3), of the largest overlap h = 1 - r/sigma_ij and of the
+    backbone Z, the force evaluations and CPU seconds summed and the CPU seconds' range
+    per packing, the mono mean's offset to the first protocol's, and how many distinct
+    phi_J values the packings take (a stopping rule read on a sample grid takes few).
+    ``ds``: a dataset of :func:`robustness_dataset`. Raises KeyError if a variable is
+    missing.
+    """
+    lines = []
+    reference = float(ds["phi_j_mean"].values[0, 0])
+    for q, protocol in enumerate(ds["protocol"].values):
+        d = ds.isel(protocol=q)
+        cf, phi = d["crystal_fraction"].values, d["phi_j"].values
+        mono_cf, mono_phi = cf[0][np.isfinite(phi[0])], phi[0][np.isfinite(phi[0])]
+        corr = slope = math.nan
+        if mono_cf.size >= 3 and np.ptp(mono_cf) > 0 and np.ptp(mono_phi) > 0:
+            corr = float(np.corrcoef(mono_cf, mono_phi)[0, 1])
+            slope = float(np.polyfit(mono_cf, mono_phi, 1)[0])
+        cpu = d["cpu_seconds"].values
+        span = functools.partial(_span, d)
+        statuses = ",".join(str(int(v)) for v in np.unique(d["status"].values[np.isfinite(
+            d["status"].values)]))
+        distinct = np.unique(np.round(phi[np.isfinite(phi)], 12)).size
+        lines.append(
+            f"{protocol}: status {statuses}; q6 max {np.nanmax(d['q6'].values):.3f}; "
+            f"crystal-like fraction max {100 * np.nanmax(cf):.2f} %, mean mono "
+            f"{100 * np.nanmean(cf[0]):.2f} % binary {100 * np.nanmean(cf[1:]):.2f} %; mono "
+            f"corr(fraction, phi_J) {corr:+.2f}, slope {slope:+.3f}; pressure "
+            f"{span('pressure')}; max_overlap {span('max_overlap')}; z_backbone "
+            f"{span('z_backbone', '.3f')}; force evaluations "
+            f"{np.nansum(d['force_evaluations'].values):.3e}; cpu {np.nansum(cpu):.0f} s "
+            f"({np.nanmin(cpu):.0f} to {np.nanmax(cpu):.0f} per packing); mono mean "
+            f"{float(d['phi_j_mean'].values[0]) - reference:+.5f} from "
+            f"{ds['protocol'].values[0]}; {distinct} distinct phi_J of {np.isfinite(phi).sum()}")
+    return lines
+
+
 def summarise(phi: np.ndarray, status: np.ndarray) -> dict[str, np.ndarray]:
     """Per-(point, protocol) statistics of phi_J[point, protocol, seed].
 
@@ -234,4 +283,11 @@ def write_robustness(paths: Sequence[str], config: Mapping[str, Any], out: str) 
     for row in table(ds):
         print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
                        for k, v in row.items()), file=sys.stderr)
+    for line in describe(ds):
+        print(line, file=sys.stderr)
     return ds
+
+
+if __name__ == "__main__":  # python -m loosejam.analysis.robustness results/robustness.nc
+    with xr.open_dataset(sys.argv[1] if len(sys.argv) > 1 else "results/robustness.nc") as f:
+        print("\n".join(describe(f.load())))
