@@ -23,7 +23,6 @@ The mono point (first point) has delta = 0 and NaN errors by definition.
 
 from __future__ import annotations
 
-import functools
 import math
 import sys
 from collections.abc import Iterable, Mapping, Sequence
@@ -167,7 +166,6 @@ def describe(ds: xr.Dataset) -> list[str]:
             corr = float(np.corrcoef(mono_cf, mono_phi)[0, 1])
             slope = float(np.polyfit(mono_cf, mono_phi, 1)[0])
         cpu = d["cpu_seconds"].values
-        span = functools.partial(_span, d)
         statuses = ",".join(str(int(v)) for v in np.unique(d["status"].values[np.isfinite(
             d["status"].values)]))
         distinct = np.unique(np.round(phi[np.isfinite(phi)], 12)).size
@@ -176,8 +174,8 @@ def describe(ds: xr.Dataset) -> list[str]:
             f"crystal-like fraction max {100 * np.nanmax(cf):.2f} %, mean mono "
             f"{100 * np.nanmean(cf[0]):.2f} % binary {100 * np.nanmean(cf[1:]):.2f} %; mono "
             f"corr(fraction, phi_J) {corr:+.2f}, slope {slope:+.3f}; pressure "
-            f"{span('pressure')}; max_overlap {span('max_overlap')}; z_backbone "
-            f"{span('z_backbone', '.3f')}; force evaluations "
+            f"{_span(d, 'pressure')}; max_overlap {_span(d, 'max_overlap')}; z_backbone "
+            f"{_span(d, 'z_backbone', '.3f')}; force evaluations "
             f"{np.nansum(d['force_evaluations'].values):.3e}; cpu {np.nansum(cpu):.0f} s "
             f"({np.nanmin(cpu):.0f} to {np.nanmax(cpu):.0f} per packing); mono mean "
             f"{float(d['phi_j_mean'].values[0]) - reference:+.5f} from "
