@@ -23,7 +23,7 @@ from snakemake.utils import min_version
 from loosejam import archive
 from loosejam.config import validate_config
 from loosejam.io import source_hash
-from loosejam.workflow import accuracy_jobs, canonical_point
+from loosejam.workflow.grid import canonical_point
 
 min_version("8.0")
 
@@ -44,9 +44,10 @@ os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(f".numba_cache/{SOURCE}
 SIMULATION = config["simulation"]
 OUT = config["output_dir"]
 FIGURES = config["figures_dir"]
-# The packing archive (loosejam.archive): each packing's path ends in its validity key
-# (normalised engine source, library versions, settings, point), so a packing is made
-# exactly when no file of its current key exists, with or without .snakemake metadata.
+# The packing archive (loosejam.archive) of every study: each packing's path,
+# packings/<group>/n~<N>_<point>_seed~<S>_<key>.nc, ends in its validity key (normalised
+# engine source, library versions, the job spec), so a packing is made exactly when no
+# file of its current key exists, with or without .snakemake metadata.
 PACKINGS = archive.current_packings(config)
 # Figure 2's panels (simulation.save_positions), each with the point simulated for
 # it, and the archived packings that keep positions.
@@ -55,16 +56,16 @@ FIGURE2_PANELS = [
      "packing": list(canonical_point(p["size_ratio"], p["x_small"], SIMULATION["n_particles"]))}
     for p in SIMULATION["save_positions"]
 ]
-FIGURE2_PACKINGS = [str(p.path) for p in PACKINGS.values() if p.save_positions]
+FIGURE2_PACKINGS = [str(p.paths[0]) for p in PACKINGS.values()
+                    if "grid" in p.studies and p.job.spec["positions"]]
 # The jam rule's `python` is the one running Snakemake (the environment with loosejam).
 os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable),
                                         os.environ.get("PATH", "")]))
 
 
 wildcard_constraints:
-    Rr=r"[0-9.]+",
-    Xs=r"[0-9.]+",
-    seed=r"[0-9]+",
+    stem=r"n~[0-9]+_[A-Za-z0-9~._]+_seed~[0-9]+",
+    key=rf"[0-9a-f]{{{archive.KEY_CHARS}}}",
 
 
 onstart:
@@ -86,32 +87,49 @@ rule all:
         f"{FIGURES}/valley.csv",
 
 
+# Every study's packings, one rule (the damped compression's pair: jam_md). The job
+# spec comes from the key's inputs, so the job computes what its file name says.
 rule jam:
     output:
-        f"{OUT}/packings/{archive.STEM}.nc",
+        f"{OUT}/packings/{{group}}/{{stem}}_{{key}}.nc",
     params:
-        # Exactly what the key hashes (point, resolved settings, positions, the key).
-        job=lambda wc: archive.job_spec(PACKINGS, wc),
+        job=lambda wc, output: archive.job_spec(PACKINGS, output[0]),
     wildcard_constraints:
-        key=rf"[0-9a-f]{{{archive.KEY_CHARS}}}",
+        group=r"(?!paper_md_)[A-Za-z0-9_-]+",
     log:
-        f"{OUT}/logs/jam/{archive.STEM}.log",
+        f"{OUT}/logs/jam/{{group}}/{{stem}}_{{key}}.log",
     benchmark:
-        f"{OUT}/benchmarks/jam/{archive.STEM}.tsv"
+        f"{OUT}/benchmarks/jam/{{group}}/{{stem}}_{{key}}.tsv"
     threads: 1
     resources:
         mem_mb=1000,
-        runtime=30,
+        runtime=60,
     # shell:, not script:: Snakemake reruns a script: job whose script is newer than its
     # output, i.e. every archived packing of a fresh clone (checkout sets the times).
     # No absolute paths in the command: with metadata, a moved clone would rerun all.
     shell:
-        "NUMBA_NUM_THREADS={threads} python scripts/jam.py {params.job:q} {output:q} 2> {log:q}"
+        "NUMBA_NUM_THREADS={threads} python scripts/jam.py {params.job:q} 2> {log:q}"
+
+
+rule jam_md:
+    output:
+        z6=f"{OUT}/packings/paper_md_z6/{{stem}}_{{key}}.nc",
+        knee=f"{OUT}/packings/paper_md_knee/{{stem}}_{{key}}.nc",
+    params:
+        job=lambda wc, output: archive.job_spec(PACKINGS, output[0]),
+    log:
+        f"{OUT}/logs/jam/paper_md/{{stem}}_{{key}}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=120,
+    shell:
+        "NUMBA_NUM_THREADS={threads} python scripts/jam.py {params.job:q} 2> {log:q}"
 
 
 rule aggregate:
     input:
-        [str(p.path) for p in PACKINGS.values()],
+        archive.study_paths(PACKINGS, "grid"),
     output:
         f"{OUT}/phi_rcp.nc",
     params:
@@ -197,15 +215,8 @@ rule figures:
 # --------------------------------------------------------------------------------------
 # 6. The accuracy study: snakemake --cores 2 accuracy (docs/accuracy.md).
 # --------------------------------------------------------------------------------------
-ACCURACY = config["accuracy"]
-ACCURACY_METHODS = {m["name"]: m for m in ACCURACY["methods"]}
-ACCURACY_BASE = {"law": config["simulation"]["law"], **config["simulation"]["protocol_settings"]}
-ACCURACY_RUN = "{method}/n~{n}_Rr~{Rr}_Xs~{Xs}_seed~{seed}"
-
-
-wildcard_constraints:
-    method=r"[A-Za-z0-9_-]+",
-    n=r"[0-9]+",
+# Its packings (one per method, N, point, seed, every level) are the archive's, made by
+# the jam rule.
 
 
 rule accuracy:
@@ -214,31 +225,9 @@ rule accuracy:
         expand(f"{FIGURES}/accuracy_cost.{{ext}}", ext=["pdf", "png"]),
 
 
-rule accuracy_jam:
-    output:
-        f"{OUT}/accuracy/{ACCURACY_RUN}.nc",
-    params:
-        method=lambda wc: ACCURACY_METHODS[wc.method],
-        base=ACCURACY_BASE,
-        job=lambda wc: {"method": wc.method, "n": int(wc.n), "Rr": float(wc.Rr),
-                        "Xs": float(wc.Xs), "seed": int(wc.seed)},
-        source=source_hash(extra=("jamming/accuracy.py",)),
-    log:
-        f"{OUT}/logs/accuracy/{ACCURACY_RUN}.log",
-    benchmark:
-        f"{OUT}/benchmarks/accuracy/{ACCURACY_RUN}.tsv"
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=60,
-    script:
-        "scripts/accuracy_jam.py"
-
-
 rule accuracy_aggregate:
     input:
-        [f"{OUT}/accuracy/{j['method']}/n~{j['n']}_Rr~{j['Rr']}_Xs~{j['Xs']}_seed~{j['seed']}.nc"
-         for j in accuracy_jobs(config)],
+        archive.study_paths(PACKINGS, "accuracy"),
     output:
         f"{OUT}/accuracy_cost.nc",
     params:

@@ -1,28 +1,10 @@
 # The robustness study (issue 16): snakemake --cores 2 robustness (not part of all).
 # Delta of a few near-mono points under each protocol, from the same seeds, configured
-# in config.yaml's `robustness:` section. One file per packing under
-# {OUT}/robustness/<protocol>/: an interrupted run resumes, finished packings are kept.
-# paper_md_z6 and paper_md_knee come from ONE damped compression (rule robustness_md).
-
-import json
-
-from loosejam.jamming.protocols import ProtocolSettings, settings_read
+# in config.yaml's `robustness:` section. Its packings are the archive's (the jam and
+# jam_md rules; loosejam.workflow.robustness.jobs): an interrupted run resumes, finished
+# packings are kept. paper_md_z6 and paper_md_knee come from ONE damped compression.
 
 ROBUSTNESS = config["robustness"]
-ROBUSTNESS_BASE = {"law": config["simulation"]["law"],
-                   **config["simulation"]["protocol_settings"],
-                   **ROBUSTNESS["protocol_settings"]}
-ROBUSTNESS_RUN = "n~{n}_Rr~{Rr}_Xs~{Xs}_seed~{seed}"
-ROBUSTNESS_MD = ("paper_md_z6", "paper_md_knee")
-
-
-# Every packing file of the design, (point, protocol, seed) order.
-ROBUSTNESS_PACKINGS = [
-    f"{OUT}/robustness/{protocol}/n~{ROBUSTNESS['n_particles']}_Rr~{float(p['size_ratio'])}_"
-    f"Xs~{float(p['x_small'])}_seed~{seed}.nc"
-    for p in ROBUSTNESS["points"] for protocol in ROBUSTNESS["protocols"]
-    for seed in ROBUSTNESS["seeds"]
-]
 
 
 rule robustness:
@@ -32,54 +14,9 @@ rule robustness:
         f"{FIGURES}/robustness.csv",
 
 
-rule robustness_jam:
-    output:
-        f"{OUT}/robustness/{{protocol}}/{ROBUSTNESS_RUN}.nc",
-    wildcard_constraints:
-        protocol="extrapolate|bisect|paper_z6",
-    params:
-        # only what the protocol reads: tuning the md_* knobs reruns no packing of these
-        settings=lambda wc: json.dumps(settings_read(ProtocolSettings.from_mapping(
-            {**ROBUSTNESS_BASE, "protocol": wc.protocol})), sort_keys=True),
-        job=lambda wc: json.dumps({"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
-                                   "seed": int(wc.seed)}),
-        source=SOURCE,
-    log:
-        f"{OUT}/logs/robustness/{{protocol}}/{ROBUSTNESS_RUN}.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=120,
-    # shell:, not script:: a script: job whose script is newer than its output reruns,
-    # and in a fresh clone every committed packing's is (see the jam rule)
-    shell:
-        "NUMBA_NUM_THREADS={threads} python scripts/robustness_jam.py {params.job:q} "
-        "{params.settings:q} {output:q} 2> {log:q}"
-
-
-rule robustness_md:
-    output:
-        paper_md_z6=f"{OUT}/robustness/paper_md_z6/{ROBUSTNESS_RUN}.nc",
-        paper_md_knee=f"{OUT}/robustness/paper_md_knee/{ROBUSTNESS_RUN}.nc",
-    params:
-        settings=json.dumps(ROBUSTNESS_BASE, sort_keys=True),
-        job=lambda wc: json.dumps({"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
-                                   "seed": int(wc.seed)}),
-        source=SOURCE,
-    log:
-        f"{OUT}/logs/robustness/paper_md/{ROBUSTNESS_RUN}.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=120,
-    shell:
-        "NUMBA_NUM_THREADS={threads} python scripts/robustness_md.py {params.job:q} "
-        "{params.settings:q} {output.paper_md_z6:q} {output.paper_md_knee:q} 2> {log:q}"
-
-
 rule robustness_aggregate:
     input:
-        ROBUSTNESS_PACKINGS,
+        archive.study_paths(PACKINGS, "robustness"),
     output:
         f"{OUT}/robustness.nc",
     params:

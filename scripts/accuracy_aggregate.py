@@ -2,7 +2,7 @@
 
 import sys
 
-from loosejam.workflow import aggregate_accuracy
+from loosejam.workflow.accuracy import aggregate_accuracy
 
 with open(snakemake.log[0], "w") as log:  # noqa: F821
     sys.stderr = log

@@ -7,7 +7,7 @@ recomputes exactly those packings.
 
 import sys
 
-from loosejam.workflow import UnreadablePackings, aggregate
+from loosejam.workflow.grid import UnreadablePackings, aggregate
 
 try:
     with open(snakemake.log[0], "w") as log:  # noqa: F821

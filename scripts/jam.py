@@ -1,12 +1,13 @@
-"""The jam rule's command: jam one (R_r, X_s, seed) packing -> results/packings/...nc.
+"""The jam rule's command: one job of any study -> its packing file(s) below packings/.
 
-    python scripts/jam.py JOB_JSON OUT    (JOB_JSON: loosejam.archive.job_spec)
+    python scripts/jam.py JOB_JSON    (JOB_JSON: loosejam.archive.job_spec: spec, attrs,
+                                       outputs)
 
 Run by ``shell:``, not ``script:``: Snakemake reruns ``script:`` jobs whose script is
 newer than their output, which in a fresh clone is every archived packing. Snakemake
 sets NUMBA_NUM_THREADS (the job's threads) in the command, before numba is imported.
-Progress lines go to stderr (the rule's log). The packing's one summary line goes to
-the log, to stdout (Snakemake shows it on the terminal) and is appended to
+Progress lines go to stderr (the rule's log). The job's summary line goes to the log,
+to stdout (Snakemake shows it on the terminal) and is appended to
 <output_dir>/logs/progress.log, which `tail -f` follows on any executor.
 """
 
@@ -14,13 +15,11 @@ import json
 import sys
 from pathlib import Path
 
-from loosejam.workflow import run_jam_job
+from loosejam.workflow.job import run_job
 
 job = json.loads(sys.argv[1])
-out = Path(sys.argv[2])  # <output_dir>/packings/<stem>.nc
-progress_path = out.parents[1] / "logs" / "progress.log"
+outputs = [Path(p) for p in job["outputs"]]  # <output_dir>/packings/<group>/<stem>.nc
+progress_path = outputs[0].parents[2] / "logs" / "progress.log"
 progress_path.parent.mkdir(parents=True, exist_ok=True)
 with open(progress_path, "a") as progress:
-    run_jam_job(job["size_ratio"], job["x_small"], job["seed"], job["simulation"],
-                job["save_positions"], out, attrs=job["attrs"],
-                summary=(sys.stdout, sys.stderr, progress))
+    run_job(job["spec"], outputs, attrs=job["attrs"], summary=(sys.stdout, sys.stderr, progress))

@@ -2,7 +2,7 @@
 
 import sys
 
-from loosejam.workflow import write_pair_correlation
+from loosejam.workflow.grid import write_pair_correlation
 
 with open(snakemake.log[0], "w") as log:  # noqa: F821
     sys.stderr = log

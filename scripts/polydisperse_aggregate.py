@@ -2,7 +2,7 @@
 
 import sys
 
-from loosejam.workflow_polydisperse import write_polydisperse
+from loosejam.workflow.polydisperse import write_polydisperse
 
 with open(snakemake.log[0], "w") as log:  # noqa: F821
     sys.stderr = log

@@ -2,7 +2,7 @@
 
 import sys
 
-from loosejam.workflow import write_valley
+from loosejam.workflow.grid import write_valley
 
 with open(snakemake.log[0], "w") as log:  # noqa: F821
     sys.stderr = log

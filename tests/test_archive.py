@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -22,6 +23,8 @@ import pytest
 import yaml
 
 from loosejam import archive
+from loosejam.archive.store import packing_paths
+from loosejam.workflow.job import binary_job, packing_spec, simulation_knobs
 
 from .workflow_copy import ROOT, job_counts, workflow_copy
 
@@ -56,7 +59,8 @@ def test_source_part_ignores_comments_docstrings_and_code_outside_the_engine(tmp
     _edit(pkg / "theory" / "zaccone.py", "PHI_XATOL = 1e-15", "PHI_XATOL = 1e-14")
     _edit(pkg / "analysis" / "valley.py", "import numpy as np", "import numpy as np\nX = 1")
     _edit(pkg / "bench" / "dem.py", "SEED = 20250722", "SEED = 1")
-    _edit(pkg / "workflow.py", "def aggregate(", "def unused():\n    return 1\n\n\ndef aggregate(")
+    _edit(pkg / "workflow/grid.py", "def aggregate(",
+          "def unused():\n    return 1\n\n\ndef aggregate(")
     _edit(pkg / "io.py", '"omega": {"long_name": "exponent Omega',
           '"omega": {"long_name": "the exponent Omega')
     _edit(pkg / "io.py", 'f"numpy {numpy.__version__};', 'f"numpy: {numpy.__version__};')
@@ -76,8 +80,9 @@ def test_source_part_ignores_comments_docstrings_and_code_outside_the_engine(tmp
      '"phi_j": {"long_name": "the jamming packing fraction', "io.py:VARIABLES"),
     ("io.py", '"positions": {"long_name": "particle centres',
      '"positions": {"long_name": "the particle centres', "io.py:VARIABLES"),
-    ("workflow.py", "result = jam_packing(size_ratio, x_small, seed,",
-     "result = jam_packing(size_ratio, x_small, seed + 1,", "workflow.py:run_jam_job"),
+    ("workflow/job.py", 'result = jam_packing(float(point["Rr"]), float(point["Xs"]), seed,',
+     'result = jam_packing(float(point["Rr"]), float(point["Xs"]), seed + 1,',
+     "workflow/job.py:run_job"),
 ])
 def test_source_part_changes_with_the_engine_and_only_there(tmp_path, file, old, new, entry):
     before = archive.source_digests(_package_copy(tmp_path / "a"))
@@ -92,7 +97,8 @@ def test_closure_holds_the_engine_not_benchmarks_figures_or_theory():
     for needed in ("dem/forces.py", "dem/fire.py", "dem/neighbours.py", "dem/laws.py",
                    "dem/effects/__init__.py", "jamming/protocols.py", "jamming/packing.py",
                    "jamming/job.py", "analysis/observables.py", "analysis/order.py",
-                   "io.py:write_dataset", "io.py:VARIABLES", "workflow.py:run_jam_job"):
+                   "io.py:write_dataset", "io.py:VARIABLES", "workflow/job.py:run_job",
+                   "jamming/accuracy.py", "jamming/dynamic.py"):
         assert needed in names
     # Of theory, only the size distributions a packing's diameters come from, and the
     # closures that config.py (which ProtocolSettings reads its defaults from) names.
@@ -100,16 +106,22 @@ def test_closure_holds_the_engine_not_benchmarks_figures_or_theory():
     for name in names:
         assert not name.startswith(("figures/", "bench/")), name
         assert not name.startswith("theory/") or name in allowed_theory, name
-        assert Path(name.split(":")[0]).name not in {
-            "bench.py", "handwritten.py", "valley.py", "pair_correlation.py", "lattices.py",
-            "accuracy.py", "zaccone.py", "grid.py", "mixture.py"}, name
+        assert name.split(":")[0] not in {
+            "analysis/valley.py", "analysis/pair_correlation.py", "analysis/lattices.py",
+            "analysis/accuracy.py", "analysis/robustness.py", "theory/zaccone.py",
+            "theory/grid.py", "theory/mixture.py", "workflow/grid.py",
+            "workflow/accuracy.py", "archive/store.py"}, name
+
+
+def _spec(simulation=None, point=(0.85, 0.1, 1), positions=False) -> dict:
+    sim = {"n_particles": 64, "protocol": "extrapolate", "law": "hertz",
+           "protocol_settings": {"force_tol": 1.0e-7}, **(simulation or {})}
+    knobs = simulation_knobs(sim["protocol"], sim["law"], sim["protocol_settings"])
+    return packing_spec(knobs, sim["n_particles"], *point, positions)
 
 
 def _key(simulation=None, point=(0.85, 0.1, 1), positions=False):
-    base = {"n_particles": 64, "protocol": "extrapolate", "law": "hertz",
-            "protocol_settings": {"force_tol": 1.0e-7}}
-    resolved = archive.packing_simulation({**base, **(simulation or {})})
-    return archive.packing_key(archive.key_inputs(resolved, *point, positions))
+    return archive.packing_key(archive.key_inputs(_spec(simulation, point, positions)))
 
 
 def test_key_is_the_resolved_settings_point_seed_and_positions():
@@ -124,12 +136,11 @@ def test_key_is_the_resolved_settings_point_seed_and_positions():
                  _key(point=(0.9, 0.1, 1)), _key(point=(0.85, 0.2, 1)), _key(positions=True)]
     assert len(set(different)) == len(different)
     assert len(_key()) == 64 and set(_key()) <= set("0123456789abcdef")
-    inputs = archive.key_inputs(archive.packing_simulation(
-        {"n_particles": 64, "protocol": "extrapolate", "law": "hertz", "protocol_settings": {}}),
-        1.0, 0.0, 3, False)
+    inputs = archive.key_inputs(_spec(point=(1.0, 0.0, 3)))
     assert set(inputs["libraries"]) == {"numpy", "scipy", "numba", "llvmlite"}
-    assert archive.packing_path("out", 1.0, 0.0, 3, _key()).as_posix() == \
-        f"out/packings/Rr~1.0_Xs~0.0_seed~3_{_key()[:12]}.nc"
+    job = binary_job("grid", _spec()["simulation"], 64, 1.0, 0.0, 3)
+    assert packing_paths("out", job, _key()).__getitem__(0).as_posix() == \
+        f"out/packings/extrapolate/n~64_Rr~1.0_Xs~0.0_seed~3_{_key()[:12]}.nc"
 
 
 # --------------------------------------------------------------------------------------
@@ -190,15 +201,15 @@ def _clone(origin: Path, target: Path) -> Path:
 
 
 def _packings(workdir: Path) -> list[Path]:
-    return sorted((workdir / "results_tiny" / "packings").glob("*.nc"))
+    return sorted((workdir / "results_tiny" / "packings").glob("*/*.nc"))
 
 
 def test_fresh_clone_schedules_no_jam_job(origin, tmp_path):
     clone = _clone(origin, tmp_path / "clone")
     assert not (clone / ".snakemake").exists()
     names = [p.name for p in _packings(clone)]
-    keys = archive.current_packings({**_tiny_config()})
-    assert sorted(names) == sorted(p.path.name for p in keys.values())
+    keys = archive.current_packings({**_tiny_config()}, studies=["grid"])
+    assert sorted(names) == sorted(p.paths[0].name for p in keys.values())
     planned, out = _dry(clone)
     assert "jam" not in planned, out[-3000:]
     assert planned.get("aggregate") == 1
@@ -238,7 +249,8 @@ def test_a_change_reruns_exactly_the_packings_it_alters(origin, tmp_path, change
         configs.append(_override(clone, grid={"seeds": [1, 2]}))
     planned, out = _dry(clone, *configs)
     assert planned.get("jam") == len(expected), out[-3000:]
-    scheduled = {line.split("/")[-1].rsplit("_", 1)[0] + "_" for line in out.splitlines()
+    scheduled = {line.split("/")[-1].rsplit("_", 1)[0].split("_", 1)[1] + "_"
+                 for line in out.splitlines()
                  if line.strip().startswith("output:") and "/packings/" in line}
     assert scheduled == expected
 
@@ -276,7 +288,7 @@ def test_with_metadata_a_docstring_edit_reruns_nothing(origin, tmp_path):
 def test_a_stale_key_asked_for_by_name_is_refused(origin, tmp_path):
     clone = _clone(origin, tmp_path / "clone")
     done = _run(clone, "-m", "snakemake",
-                "results_tiny/packings/Rr~0.85_Xs~0.1_seed~1_0123456789ab.nc",
+                "results_tiny/packings/extrapolate/n~64_Rr~0.85_Xs~0.1_seed~1_0123456789ab.nc",
                 "-n", "--cores", "1", "--configfile", TINY, own_src=True)
     assert done.returncode != 0
     assert "not a packing of the current code" in done.stdout + done.stderr
@@ -298,13 +310,14 @@ def test_verify_rejams_a_mono_and_a_binary_packing_bit_for_bit(origin, tmp_path)
     lines = done.stdout.splitlines()
     assert len(lines) == 1 and "2 re-jammed bit for bit identical" in lines[0]
     assert "Rr~1.0_Xs~0.0_seed~1_" in lines[0] and "Rr~0.85_Xs~0.1_seed~1_" in lines[0]
-    assert "2 of 2 needed packings archived, 0 stale" in lines[0]
+    assert re.search(r"2 of \d+ needed packings archived, 0 stale, 0 ledger entries",
+                     lines[0]), lines[0]
     for path in _packings(clone):  # the key is recorded in the file as well
         with netCDF4.Dataset(path) as nc:
             assert path.stem.endswith(nc.getncattr("archive_key")[:12])
             inputs = json.loads(nc.getncattr("archive_key_inputs"))
-            assert inputs["simulation"]["n_particles"] == 64
-            assert inputs["positions"] == ("positions" in nc.variables)
+            assert inputs["job"]["n_particles"] == 64
+            assert inputs["job"]["positions"] == ("positions" in nc.variables)
 
 
 def test_verify_names_a_tampered_packing(origin, tmp_path):
@@ -324,24 +337,18 @@ def test_verify_names_a_tampered_packing(origin, tmp_path):
     assert done.returncode == 1 and mono.name in done.stdout and "recorded key" in done.stdout
 
 
-def test_verify_passes_in_one_line_when_the_archive_is_stale_or_absent(origin, tmp_path):
+def test_verify_fails_on_a_stale_archive_and_passes_on_none(origin, tmp_path):
     clone = _clone(origin, tmp_path / "clone")
     stale = _override(clone, simulation={"protocol_settings": {"force_tol": 2.0e-7}})
     done = _archive_cmd(clone, "verify", "--n", "2", configs=(TINY, stale))
-    assert done.returncode == 0, done.stderr[-3000:]
+    assert done.returncode == 1, done.stderr[-3000:]
     assert len(done.stdout.splitlines()) == 1
-    assert "nothing to verify: 0 of 2 needed packings archived, 2 stale" in done.stdout
-    assert "simulation" in done.stdout  # what changed, from the stale files' key inputs
-    _edit(clone / "src/loosejam/dem/forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140")
-    done = _run(clone, "-m", "loosejam", "archive", "verify", "--configfile", TINY,
-                own_src=True)
-    assert done.returncode == 0 and "source dem/forces.py" in done.stdout
+    assert "STALE" in done.stdout and "loosejam archive migrate" in done.stdout
     elsewhere = _override(clone, output_dir="results_none")
     done = _archive_cmd(clone, "verify", configs=(TINY, elsewhere))
     assert done.returncode == 0
-    assert done.stdout.splitlines() == [
-        "archive verify: nothing to verify: 0 of 2 needed packings archived, 0 stale "
-        "(no archive yet); a run recomputes them"]
+    assert len(done.stdout.splitlines()) == 1
+    assert "nothing to verify: 0 of" in done.stdout and "(no archive yet)" in done.stdout
 
 
 def test_prune_removes_only_what_no_current_key_names(origin, tmp_path):
@@ -362,13 +369,11 @@ def test_key_leaves_out_the_settings_its_protocol_never_reads():
     md = {"protocol_settings": {"md_strain_rate": 3.0e-6}}
     paper = {"protocol_settings": {"strain_step": 1.0e-4, "paper_z_target": 5.5}}
     assert _key(md) == _key() and _key(paper) == _key()
-    for protocol, changes in (("paper_md_z6", md), ("paper_md_knee", md), ("paper_z6", paper)):
+    for protocol, changes in (("paper_md", md), ("paper_z6", paper)):
         base = {"protocol": protocol}
         changed = {"protocol": protocol, **changes}
         assert _key(changed) != _key(base), protocol
-    # what the key leaves out is what the packing's settings record leaves out
-    resolved = archive.packing_simulation({"n_particles": 64, "protocol": "extrapolate",
-                                           "law": "hertz", "protocol_settings": {}})
+    resolved = simulation_knobs("extrapolate", "hertz", {})
     assert not any(name.startswith("md_") for name in resolved["protocol_settings"])
     assert "force_tol" in resolved["protocol_settings"]
 
@@ -376,7 +381,8 @@ def test_key_leaves_out_the_settings_its_protocol_never_reads():
 def test_drift_guard_tells_roundoff_from_drift(tmp_path):
     import xarray as xr
 
-    from loosejam.archive import ROUNDOFF_RTOL, _differences
+    from loosejam.archive import ROUNDOFF_RTOL
+    from loosejam.archive import differences as _differences
 
     def packing(name, spread, phi):
         path = tmp_path / name

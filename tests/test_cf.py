@@ -26,7 +26,8 @@ from loosejam.io import (
     provenance_attrs,
     write_dataset,
 )
-from loosejam.workflow import accuracy_jobs, aggregate_accuracy, run_accuracy_job
+from loosejam.workflow.accuracy import aggregate_accuracy, jobs
+from loosejam.workflow.job import run_job
 
 CHECKER = "cf:1.8"
 ERROR_WEIGHT = 3  # compliance-checker's "Errors" (BaseCheck.HIGH)
@@ -98,8 +99,8 @@ def test_checker_reports_what_the_issue_found(tmp_path, monkeypatch):
 
 def test_reduced_run_datasets_are_cf_clean(ci_local_run, monkeypatch):
     out = ci_local_run.workdir / "results_ci"
-    (with_positions,) = (out / "packings").glob("Rr~0.85_Xs~0.1_seed~1_*.nc")
-    (without,) = (out / "packings").glob("Rr~0.85_Xs~0.5_seed~1_*.nc")
+    (with_positions,) = (out / "packings").glob("*/n~256_Rr~0.85_Xs~0.1_seed~1_*.nc")
+    (without,) = (out / "packings").glob("*/n~256_Rr~0.85_Xs~0.5_seed~1_*.nc")
     for path in (out / "phi_rcp.nc", out / "theory.nc", with_positions, without):
         assert_cf_clean(path, monkeypatch)
     with xr.open_dataset(with_positions) as ds:
@@ -126,10 +127,8 @@ def test_accuracy_cost_is_cf_clean(tmp_path, monkeypatch):
         },
         "theory": {"fine_grid": {"n_size_ratio": 11, "n_x_small": 11}},
     })
-    methods = {m["name"]: m for m in config["accuracy"]["methods"]}
-    base = {"law": config["simulation"]["law"], **config["simulation"]["protocol_settings"]}
-    files = [run_accuracy_job(methods[job["method"]], base, job, tmp_path / f"run{k}.nc")
-             for k, job in enumerate(accuracy_jobs(config))]
+    files = [run_job(job.spec, [tmp_path / f"run{k}.nc"], summary=())[0]
+             for k, job in enumerate(jobs(config))]
     assert len(files) == 4  # mono and (0.9, 0.1), two seeds
     path = aggregate_accuracy(config, files, tmp_path / "accuracy_cost.nc")
     for file in (*files, path):

@@ -12,7 +12,8 @@ import xarray as xr
 
 from loosejam.__main__ import main
 from loosejam.config import validate_config
-from loosejam.workflow import aggregate, run_jam_job
+from loosejam.workflow.grid import aggregate
+from loosejam.workflow.job import run_jam_job
 
 JAM = ["jam", "--size-ratio", "1.0", "--x-small", "0.0", "--n", "32"]
 
@@ -110,7 +111,7 @@ def test_progress_goes_to_stderr_as_it_is_at_call_time(monkeypatch):
 
 
 def test_truncated_packing_is_removed_and_named_before_anything_is_written(tmp_path, capsys):
-    from loosejam.workflow import UnreadablePackings
+    from loosejam.workflow.grid import UnreadablePackings
 
     config = validate_config({"grid": {"size_ratio": [1.0], "x_small": [0.0], "seeds": [1, 2]},
                               "simulation": {"n_particles": 32}})
@@ -136,7 +137,7 @@ def test_truncated_packing_is_removed_and_named_before_anything_is_written(tmp_p
 
 @pytest.mark.parametrize("junk", [b"", b"not a netCDF file at all"])
 def test_unreadable_packing_of_any_kind_is_removed(tmp_path, capsys, junk):
-    from loosejam.workflow import read_packing
+    from loosejam.workflow.grid import read_packing
 
     file = tmp_path / "x.nc"
     file.write_bytes(junk)

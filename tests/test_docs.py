@@ -146,7 +146,7 @@ def ci_command() -> str:
     commands = [ln.strip() for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
     (command,) = [c for c in commands if c.startswith("python3 -m venv")]
     after = commands[commands.index(command) + 1:]
-    assert after == ["loosejam archive verify --n 2"], after
+    assert after == ["loosejam archive verify --n 4"], after
     return command
 
 
@@ -192,23 +192,39 @@ def test_readme_verdict_quotes_the_committed_valley_table():
         assert text in flat, f"README verdict lacks {text!r} (figures/valley.csv: {valley})"
 
 
-def test_readme_verdict_quotes_the_committed_robustness_table():
-    # The verdict's per-protocol numbers are the robustness study's (figures/robustness.csv,
-    # header lines written from results/robustness.nc): a rerun with a stale README fails.
-    pattern = re.compile(
-        r"# (\w+): (\d+) seeds per point ok; Delta < -2 SE at (\d+) and > \+2 SE at (\d+) of "
-        r"(\d+) binary points; the paper's \S+ lies (\S+) to (\S+) SE from Delta; per-seed "
-        r"s\.d\. (\S+) to (\S+) \(paper")
-    header = (ROOT / "figures" / "robustness.csv").read_text().splitlines()
-    found = [m for m in map(pattern.match, header) if m]
-    assert [m[1] for m in found] == ["extrapolate", "paper_z6", "paper_md_z6", "paper_md_knee"]
-    verdict = README.read_text().split("## Verdict", 1)[1].split("\n## ", 1)[0]
-    flat = " ".join(verdict.split())
-    for m in found:
-        part = flat.split(f"`{m[1]}`", 1)[1]
-        part = part.split("`", 1)[0]
-        seen = "no valley" if m[3] == "0" else "a valley"
-        for text in (f"{m[2]} seeds", seen, f"below -2 SE at {m[3]} of {m[5]}",
-                     f"above +2 SE at {m[4]} of {m[5]}", f"{m[6]} to {m[7]} SE",
-                     f"s.d. {_short(float(m[8]))} to {_short(float(m[9]))}"):
-            assert text in part, f"README verdict on {m[1]} lacks {text!r}"
+def test_readme_verdict_table_is_the_committed_robustness_table():
+    # Each cell of the README's verdict table is a row of figures/robustness.csv (written
+    # from results/robustness.nc): Delta +- SE (how many SE the paper's depth lies away);
+    # the last row the mono phi_J. A rerun with a stale README fails here.
+    import csv
+
+    lines = [line for line in (ROOT / "figures" / "robustness.csv").read_text().splitlines()
+             if not line.startswith("#")]
+    rows = list(csv.DictReader(lines))
+    protocols = list(dict.fromkeys(r["protocol"] for r in rows))
+    assert protocols == ["extrapolate", "paper_z6", "paper_md_z6", "paper_md_knee"]
+    text = README.read_text()
+    table = [line for line in text.split("## Verdict", 1)[1].split("\n## ", 1)[0]
+             .splitlines() if line.startswith("| ")]
+    header = [c.strip().split()[0].strip("`") for c in table[0].strip("|").split("|")][1:]
+    assert header == protocols
+    cells = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")[1:]]
+             for line in table[2:]}
+
+    def signed(value: float) -> str:
+        s = _short(value)
+        return s if s.startswith("-") else "+" + s
+
+    for r in rows:
+        column = protocols.index(r["protocol"])
+        if float(r["size_ratio"]) == 1.0:
+            assert cells["mono phi_J"][column] == f"{float(r['phi_j_mean']):.5f}"
+            continue
+        assert int(r["n_ok"]) == 10
+        point = f"({float(r['size_ratio']):g}, {float(r['x_small']):g})"
+        want = (f"{signed(float(r['delta']))} +- {_short(float(r['delta_err']))} "
+                f"({float(r['paper_depth_sigma']):.1f})")
+        assert cells[point][column] == want, (point, r["protocol"])
+    # the figure and the table are read at a glance: both inside the first 3,000 characters
+    assert text.index("figures/fig1b.png") < 3000 and text.index("| mono phi_J") < 3000
+    assert "10 seeds per point" in text[:3000]

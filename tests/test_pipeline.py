@@ -63,13 +63,13 @@ def test_no_unexplained_nan_and_mono_points_share_one_simulation(ci_run):
         # Jammed, isostatic, disordered (N = 256: wide bounds).
         assert bool(((ds.phi_j > 0.61) & (ds.phi_j < 0.67)).where(ok, True).all())
         assert bool((ds.z_backbone.where(ok) > 5.9).where(ok, True).all())
-    packings = sorted((ci_run / "results_ci" / "packings").glob("*.nc"))
+    packings = sorted((ci_run / "results_ci" / "packings").glob("*/*.nc"))
     assert len(packings) == 2 * 3  # mono + (0.85, 0.1) + (0.85, 0.5), two seeds
     # Names end in the packing's archive key (loosejam.archive): one file per packing.
-    (keeps,) = (ci_run / "results_ci/packings").glob("Rr~0.85_Xs~0.1_seed~1_*.nc")
+    (keeps,) = (ci_run / "results_ci/packings").glob("*/n~256_Rr~0.85_Xs~0.1_seed~1_*.nc")
     with xr.open_dataset(keeps) as one:
         assert "positions" in one  # a Figure 2 point keeps its positions
-    (lacks,) = (ci_run / "results_ci/packings").glob("Rr~0.85_Xs~0.5_seed~1_*.nc")
+    (lacks,) = (ci_run / "results_ci/packings").glob("*/n~256_Rr~0.85_Xs~0.5_seed~1_*.nc")
     with xr.open_dataset(lacks) as one:
         assert "positions" not in one
 
@@ -87,7 +87,8 @@ def test_each_packing_leaves_one_summary_line_on_the_terminal_and_in_its_log(ci_
         for m in points:
             phi = float(ds.phi_j.sel(Rr=float(m[1]), Xs=float(m[2]), seed=int(m[3])))
             assert f"phi_J={phi:.7f}" in m[0]
-    (log,) = (ci_local_run.workdir / "results_ci/logs/jam").glob("Rr~0.85_Xs~0.1_seed~1_*.log")
+    logs = ci_local_run.workdir / "results_ci/logs/jam"
+    (log,) = logs.glob("*/n~256_Rr~0.85_Xs~0.1_seed~1_*.log")
     assert log.read_text().splitlines()[-1].startswith("[jam] Rr=0.8500 Xs=0.1000 seed=1 ")
     # the same lines, one per packing, in the file `tail -f` follows
     progress = (ci_local_run.workdir / "results_ci/logs/progress.log").read_text()
@@ -132,7 +133,7 @@ def _incomplete_outputs(workdir: Path) -> set[str]:
 def test_killed_run_loses_nothing_finished_and_completes(ci_run):
     config = _write_config(ci_run, "kill.yaml", grid={"seeds": [1, 2, 3, 4]})
     packings = ci_run / "results_ci" / "packings"
-    before = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")}
+    before = {p.name: p.stat().st_mtime_ns for p in packings.glob("*/*.nc")}
     proc = subprocess.Popen(
         [sys.executable, "-m", "snakemake", "--cores", "1", *config],
         cwd=ci_run, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -140,7 +141,7 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
     )
     deadline = time.monotonic() + 240
     while time.monotonic() < deadline:
-        if len(list(packings.glob("*seed~3_*.nc"))) >= 1:
+        if len(list(packings.glob("*/*seed~3_*.nc"))) >= 1:
             break
         time.sleep(0.5)
     # Stop the run as a user's Ctrl-C / a batch system's TERM does; if Snakemake is
@@ -161,12 +162,12 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
     # Snakemake recorded as incomplete: the rerun may redo it (same key, same values).
     # Every packing whose job Snakemake saw finish must survive untouched.
     incomplete = _incomplete_outputs(ci_run)
-    finished = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")
+    finished = {p.name: p.stat().st_mtime_ns for p in packings.glob("*/*.nc")
                 if str(p.relative_to(ci_run)) not in incomplete}
     assert len(finished) > len(before)
     done = snakemake(ci_run, "--cores", "2", "--rerun-incomplete", *config)
     assert done.returncode == 0, done.stderr[-3000:]
-    after = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")}
+    after = {p.name: p.stat().st_mtime_ns for p in packings.glob("*/*.nc")}
     assert len(after) == 3 * 4
     for name, stamp in finished.items():
         assert after[name] == stamp, f"{name} was redone"
@@ -174,10 +175,10 @@ def test_killed_run_loses_nothing_finished_and_completes(ci_run):
 
 def test_truncated_packing_is_reported_removed_and_only_it_recomputed(ci_run):
     packings = ci_run / "results_ci" / "packings"
-    (victim,) = packings.glob("Rr~0.85_Xs~0.5_seed~2_*.nc")
+    (victim,) = packings.glob("*/n~256_Rr~0.85_Xs~0.5_seed~2_*.nc")
     data = victim.read_bytes()
     victim.write_bytes(data[: len(data) // 2])  # a full disk or an interrupted copy
-    before = {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc") if p != victim}
+    before = {p.name: p.stat().st_mtime_ns for p in packings.glob("*/*.nc") if p != victim}
     done = snakemake(ci_run, "--cores", "2", *CI)
     output = done.stdout + done.stderr
     assert done.returncode != 0
@@ -187,7 +188,7 @@ def test_truncated_packing_is_reported_removed_and_only_it_recomputed(ci_run):
     again = snakemake(ci_run, "--cores", "2", *CI)
     assert again.returncode == 0, again.stderr[-3000:]
     assert job_counts(again.stdout + again.stderr).get("jam") == 1 and victim.exists()
-    assert {p.name: p.stat().st_mtime_ns for p in packings.glob("*.nc")
+    assert {p.name: p.stat().st_mtime_ns for p in packings.glob("*/*.nc")
             if p != victim} == before  # nothing else lost or redone
     with xr.open_dataset(ci_run / "results_ci" / "phi_rcp.nc") as ds:
         assert bool((ds.status == 0).all())

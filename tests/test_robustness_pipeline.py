@@ -74,7 +74,7 @@ def test_dataset_numbers_follow_from_the_packings(robustness_run):
 
 
 def test_rerun_keeps_finished_packings(robustness_run):
-    files = sorted((robustness_run / "results_ci" / "robustness").rglob("*.nc"))
+    files = sorted(f for f in (robustness_run / "results_ci" / "packings").rglob("n~64_*.nc"))
     assert len(files) == 2 * 4 * 2
     # An interrupted run: one packing and the aggregate not yet written. (Snakemake
     # does not remake a missing intermediate whose consumer is up to date.)

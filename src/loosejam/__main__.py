@@ -4,7 +4,7 @@
                [--protocol extrapolate] [--law hertz] [--save-positions]
                [--set KEY=VALUE ...]
       one packing, one netCDF file of its observables: the same job as the
-      workflow's jam rule (loosejam.workflow.run_jam_job).
+      workflow's jam rule (loosejam.workflow.job.run_job).
   loosejam jam --distribution lognormal --polydispersity 0.1 --seed 1 --n 5000 --out x.nc
   loosejam jam --diameters 1,0.9,0.8 --fractions 0.5,0.3,0.2 --seed 1 --n 5000 --out x.nc
       a packing of any size distribution (diameters placed at the distribution's
@@ -84,9 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Run a benchmark; loosejam bench NAME --help "
                            "shows its options.", add_help=False)
     bench.add_argument("args", nargs=argparse.REMAINDER, help="NAME [ARGS ...]")
-    from .archive import add_parser
+    from .archive.cli import add_parser
 
-    add_parser(sub)  # loosejam archive {verify,prune}
+    add_parser(sub)  # loosejam archive {verify,migrate,prune}
     return parser
 
 
@@ -191,11 +191,11 @@ def main(argv: list[str] | None = None) -> int:
         warm()
         return 0
     if args.command == "archive":
-        from . import archive
+        from .archive import cli
 
-        return archive.main(args)
+        return cli.main(args)
     from .jamming import composition
-    from .workflow import run_jam_job
+    from .workflow.job import run_jam_job
 
     try:
         diameters, attrs = jam_sizes(args)

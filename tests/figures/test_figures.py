@@ -30,7 +30,7 @@ from loosejam.figures import (
     write_valley_csv,
 )
 from loosejam.figures.fig1 import resolved_zero_lines
-from loosejam.workflow import write_pair_correlation, write_valley
+from loosejam.workflow.grid import write_pair_correlation, write_valley
 
 from .synthetic import (
     ATTRS,

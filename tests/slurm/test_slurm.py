@@ -203,9 +203,9 @@ def test_every_jam_job_ran_as_a_completed_slurm_job_step_grouped_in_one_submissi
     assert batch["State"] == "COMPLETED"
     ran = [re.search(r"--target-jobs jam:(\S+)", step["SubmitLine"])[1]
            for step in batch["steps"] if step["State"] == "COMPLETED"]
-    packings = sorted((runs.workdir / "results_ci" / "packings").glob("*.nc"))
-    # the stem Rr~R_Xs~X_seed~S_<key> (loosejam.archive.STEM) as Snakemake's wildcards
-    expected = [re.sub(r",([0-9a-f]+)$", r",key=\1", p.stem.replace("~", "=").replace("_", ","))
+    packings = sorted((runs.workdir / "results_ci" / "packings").glob("*/*.nc"))
+    # <group>/<stem>_<key> (loosejam.archive.store) as Snakemake's wildcards
+    expected = [f"group={p.parent.name},stem={p.stem[:-13]},key={p.stem[-12:]}"
                 for p in packings]
     assert len(expected) == JAM_POINTS
     assert sorted(ran) == sorted(expected)

@@ -12,10 +12,12 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from .config import closures_from_config, settings_values
-from .io import provenance_attrs, write_dataset
-from .status import STATUS_FLAGS, status_attrs
-from .theory import fine_axes, theory_dataset
+from ..config import closures_from_config
+from ..io import provenance_attrs, write_dataset
+from ..status import STATUS_FLAGS
+from ..theory import fine_axes, theory_dataset
+from .common import fill_axes
+from .job import Job, binary_job, simulation_knobs
 
 
 def write_theory(config: Mapping[str, Any], path: str | Path) -> Path:
@@ -63,7 +65,7 @@ def canonical_point(size_ratio: float, x_small: float, n_particles: int) -> tupl
     (R_r, 0), (R_r, 1), (1, X_s) and any X_s that rounds to no small or no large
     sphere at this N are the one-diameter packing (the box scale does not matter).
     """
-    from .jamming import composition
+    from ..jamming import composition
 
     if composition(n_particles, size_ratio, x_small).is_mono:
         return MONO_POINT
@@ -85,39 +87,6 @@ def wants_positions(config: Mapping[str, Any], size_ratio: float, x_small: float
     wanted = {canonical_point(p["size_ratio"], p["x_small"], n)
               for p in config["simulation"]["save_positions"]}
     return (float(size_ratio), float(x_small)) in wanted
-
-
-def run_jam_job(
-    size_ratio: float, x_small: float, seed: int, simulation: Mapping[str, Any],
-    save_positions: bool, path: str | Path, summary=None,
-    attrs: Mapping[str, str] | None = None, diameters=None,
-) -> Path:
-    """One packing, written atomically to ``path``: the CLI's ``jam`` and the jam rule.
-
-    ``simulation``: the validated config's ``simulation`` section (``validate_config``;
-    this function does not validate again), from which ProtocolSettings is built, once.
-    Progress lines go to sys.stderr; when done, ``summary_line`` (point, seed, status,
-    phi_J, CPU seconds, force evaluations) is printed to each stream of ``summary``
-    (default: sys.stdout, which Snakemake shows on the terminal).
-
-    A packing that does not converge is written with its status; only an exception in
-    the code itself (a bug) makes the job fail. ``attrs``: extra global attributes
-    (the archive key, ``loosejam.archive``). ``diameters`` (N,): sizes of any
-    distribution (``jamming.diameters_for``) instead of the binary (R_r, X_s).
-    """
-    from .jamming import ProtocolSettings, jam_dataset, jam_packing, summary_line
-
-    settings = ProtocolSettings.from_mapping(settings_values(simulation))
-    result = jam_packing(size_ratio, x_small, seed, simulation["n_particles"], settings,
-                         diameters=diameters)
-    ds = jam_dataset(result, save_positions=save_positions)
-    ds.attrs.update(provenance_attrs("loosejam: one jammed packing"))
-    ds.attrs.update(attrs or {})
-    out = write_dataset(ds, path)
-    line = summary_line(result)
-    for stream in (sys.stdout,) if summary is None else summary:
-        print(line, file=stream, flush=True)
-    return out
 
 
 class UnreadablePackings(RuntimeError):
@@ -190,27 +159,8 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
             f"{len(unreadable)} unreadable packing file(s) removed: "
             f"{', '.join(str(f) for f in unreadable)}; rerun snakemake to recompute "
             "them (every other packing is kept)")
-    shape = (len(rr), len(xs), len(seeds))
-    data = {name: np.full(shape, np.nan) for name in PER_SEED}
-    status = np.full(shape, STATUS_FLAGS["missing"], dtype=np.int8)
-    reason = np.full(shape, "never ran", dtype=object)
-    for a, r in enumerate(rr):
-        for b, x in enumerate(xs):
-            point = canonical_point(r, x, n)
-            for c, seed in enumerate(seeds):
-                found = loaded.get((*point, int(seed)))
-                if found is None:
-                    continue
-                for name in PER_SEED:
-                    data[name][a, b, c] = found[name]
-                status[a, b, c] = found["status"]
-                reason[a, b, c] = found["status_reason"]
-    dims = ("Rr", "Xs", "seed")
-    ds = xr.Dataset({name: (dims, values) for name, values in data.items()},
-                    coords={"Rr": rr, "Xs": xs, "seed": seeds})
-    ds["status"] = (dims, status)
-    ds["status"].attrs.update(status_attrs())
-    ds["status_reason"] = (dims, reason)
+    ds = fill_axes({"Rr": rr, "Xs": xs, "seed": seeds}, loaded,
+                   lambda r, x, seed: (*canonical_point(r, x, n), int(seed)), PER_SEED)
     ok = ds.phi_j.where(ds.status == STATUS_FLAGS["ok"])
     ds["n_ok"] = (ok.notnull().sum("seed")).astype(np.int32)
     ds["phi_j_mean"] = ok.mean("seed")
@@ -235,124 +185,18 @@ def aggregate(config: Mapping[str, Any], files: list[str | Path], path: str | Pa
     else:
         ds["delta"] = ds.phi_j_mean * np.nan
         ds["delta_err"] = ds.phi_j_mean * np.nan
-    from .theory import volume_fraction_small
+    from ..theory import volume_fraction_small
 
     ds["phi_s"] = (("Rr", "Xs"), volume_fraction_small(*np.meshgrid(rr, xs, indexing="ij")))
     ds.attrs.update(provenance_attrs("loosejam: phi_J of binary sphere packings (DEM)", config))
     ds.attrs.update({"n_particles": n, "protocol": config["simulation"]["protocol"],
                      "law": config["simulation"]["law"]})
+    status = ds.status.values
     not_ok = int((status != STATUS_FLAGS["ok"]).sum())
     counts = {k: int((status == v).sum()) for k, v in STATUS_FLAGS.items()}
     print(f"aggregate: {status.size} packings on the grid, {not_ok} not ok {counts}",
           file=sys.stderr)
     return write_dataset(ds, path)
-
-
-# --------------------------------------------------------------------------------------
-# The accuracy study (snakemake accuracy): design, one job, the aggregate.
-# --------------------------------------------------------------------------------------
-
-def accuracy_jobs(config: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """One job per (method, N, point, seed) of the validated config's accuracy section."""
-    section = config["accuracy"]
-    return [{"method": m["name"], "n": int(n), "Rr": float(p["size_ratio"]),
-             "Xs": float(p["x_small"]), "seed": int(seed)}
-            for m in section["methods"] for n in m["n_particles"]
-            for p in section["points"] for seed in m["seeds"]]
-
-
-def run_accuracy_job(method: Mapping[str, Any], base: Mapping[str, Any],
-                     job: Mapping[str, Any], path: str | Path) -> Path:
-    """One job of the accuracy study: every level of ``method`` from one start -> ``path``.
-
-    ``method``: one validated entry of accuracy.methods; ``base``: ProtocolSettings
-    fields under it (the simulation's law and protocol_settings); ``job``: one entry of
-    ``accuracy_jobs``. Only these reach the job, so editing the grid reruns nothing here.
-    """
-    from .jamming.accuracy import accuracy_runs
-
-    ds = accuracy_runs(method, base, int(job["n"]), float(job["Rr"]), float(job["Xs"]),
-                       int(job["seed"]))
-    ds.attrs.update(provenance_attrs("loosejam: one start of the accuracy study"))
-    out = write_dataset(ds, path)
-    print(f"[accuracy] {dict(job)}: phi_j={ds.phi_j.values} cpu={ds.cpu_seconds.values} "
-          f"status={ds.status.values}", file=sys.stderr)
-    return out
-
-
-def aggregate_accuracy(config: Mapping[str, Any], files: list[str | Path],
-                       path: str | Path) -> Path:
-    """results/accuracy_cost.nc: every run on (method_name, level, n_particles, point, seed).
-
-    Adds the statistics of ``loosejam.analysis.accuracy`` and the theory's contour
-    cost (``loosejam.theory.contour``, fitted closure) and prints the summary lines
-    docs/accuracy.md quotes. ``config``: the validated config (its simulation, theory and
-    accuracy sections). Raises KeyError for a file of a method or point not in the
-    config.
-    """
-    import numpy as np
-    import xarray as xr
-
-    from .analysis.accuracy import accuracy_statistics, accuracy_summary
-    from .theory.contour import contour_cost
-
-    section = config["accuracy"]
-    methods = [m["name"] for m in section["methods"]]
-    points = [(float(p["size_ratio"]), float(p["x_small"])) for p in section["points"]]
-    n_values = sorted({int(n) for m in section["methods"] for n in m["n_particles"]})
-    seeds = sorted({int(s) for m in section["methods"] for s in m["seeds"]})
-    n_levels = max(len(m["levels"]) for m in section["methods"])
-    shape = (len(methods), n_levels, len(n_values), len(points), len(seeds))
-    names = ("phi_j", "phi_j_err", "cpu_seconds", "force_evaluations")
-    data = {name: np.full(shape, np.nan) for name in names}
-    status = np.full(shape, STATUS_FLAGS["missing"], dtype=np.int8)
-    knob_value = np.full((len(methods), n_levels), np.nan)
-    for a, method in enumerate(section["methods"]):
-        knob_value[a, :len(method["levels"])] = method["levels"]
-    expected = sum(len(m["levels"]) * len(m["n_particles"]) * len(points) * len(m["seeds"])
-                   for m in section["methods"])
-    loaded = 0
-    for file in files:
-        with xr.open_dataset(file) as ds:
-            loaded += ds.sizes["level"]
-            at = ds.attrs
-            index = (methods.index(at["method"]), slice(0, ds.sizes["level"]),
-                     n_values.index(int(at["n_particles"])),
-                     points.index((float(at["size_ratio"]), float(at["x_small"]))),
-                     seeds.index(int(at["seed"])))
-            for name in names:
-                data[name][index] = ds[name].values
-            status[index] = ds.status.values
-    dims = ("method_name", "level", "n_particles", "point", "seed")
-    runs = xr.Dataset(
-        {name: (dims, values) for name, values in data.items()},
-        coords={"method_name": methods, "level": np.arange(n_levels), "n_particles": n_values,
-                "point": np.arange(len(points)), "seed": seeds},
-    )
-    runs["status"] = (dims, status)
-    runs["status"].attrs.update(status_attrs())
-    runs["knob_value"] = (("method_name", "level"), knob_value)
-    knobs = np.array([m["knob"] for m in section["methods"]], dtype=object)
-    runs["knob"] = (("method_name",), knobs)
-    runs["point_size_ratio"] = (("point",), [p[0] for p in points])
-    runs["point_x_small"] = (("point",), [p[1] for p in points])
-    strategy = section["strategy"]
-    stats = accuracy_statistics(runs, strategy["method"], strategy["level"])
-
-    theory = config["theory"]
-    fitted = closures_from_config(theory)["fitted"]
-    fine = theory["fine_grid"]
-    cost = contour_cost(fitted, section["theory_resolutions"], fine["size_ratio_min"],
-                        fine["x_small_min"], theory["z_target"], theory["phi_cp"])
-    stats = stats.assign_coords(theory_resolution=section["theory_resolutions"])
-    stats["theory_contour_error"] = (("theory_resolution",), cost["max_error"])
-    stats["theory_solve_seconds"] = (("theory_resolution",), cost["solve_seconds"])
-    stats.attrs.update(provenance_attrs("loosejam: what accuracy costs (phi_J, Delta)", config))
-    missing = expected - loaded
-    for line in accuracy_summary(stats):
-        print(line, file=sys.stderr)
-    print(f"accuracy: {len(files)} starts, {missing} runs missing", file=sys.stderr)
-    return write_dataset(stats, path)
 
 
 # --------------------------------------------------------------------------------------
@@ -368,7 +212,7 @@ def write_valley(phi_rcp_path: str | Path, path: str | Path) -> Path:
     """
     import xarray as xr
 
-    from .analysis import valley_dataset
+    from ..analysis import valley_dataset
 
     with xr.open_dataset(phi_rcp_path) as f:
         phi_rcp = f.load()
@@ -404,7 +248,7 @@ def write_pair_correlation(packing_files, panels, path: str | Path, r_max: float
     atomically) and prints one line per panel to stderr. Raises ValueError as
     ``pair_correlation_panels``.
     """
-    from .analysis import pair_correlation_panels
+    from ..analysis import pair_correlation_panels
 
     points = [(float(p["size_ratio"]), float(p["x_small"])) for p in panels]
     simulated = _panel_packings(packing_files)
@@ -419,3 +263,13 @@ def write_pair_correlation(packing_files, panels, path: str | Path, r_max: float
         "loosejam: pair correlation p(r) of the Figure 2 panels",
         {"panels": [dict(p) for p in panels], "r_max": r_max, "bin_width": bin_width}))
     return write_dataset(data, path)
+
+
+def jobs(config: Mapping[str, Any]) -> list[Job]:
+    """The default grid's jobs: one per unique (R_r, X_s, seed) of ``jam_points``."""
+    sim = config["simulation"]
+    simulation = simulation_knobs(sim["protocol"], sim["law"], sim["protocol_settings"])
+    n = int(sim["n_particles"])
+    return [binary_job("grid", simulation, n, p["Rr"], p["Xs"], p["seed"],
+                       wants_positions(config, p["Rr"], p["Xs"]))
+            for p in jam_points(config)]

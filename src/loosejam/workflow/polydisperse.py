@@ -14,61 +14,30 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-#: family label of the shared delta = 0 packings
-MONO_FAMILY = "mono"
+from .common import fill_axes
+from .job import MONO_FAMILY, Job, point_stem, simulation_knobs
 
 
-def polydisperse_jobs(config: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """The unique jobs {family, delta, seed} of the validated config (mono once per seed)."""
-    section = config["polydisperse"]
-    jobs = []
+def jobs(config: Mapping[str, Any]) -> list[Job]:
+    """The unique jobs of the validated config's ``polydisperse`` section: one per
+    (family, delta, seed), the delta = 0 packing once per seed (family "mono")."""
+    section, sim = config["polydisperse"], config["simulation"]
+    simulation = simulation_knobs(sim["protocol"], sim["law"], sim["protocol_settings"])
+    n = int(section["n_particles"])
+    points = []
     if any(float(d) == 0.0 for d in section["polydispersity"]):
-        jobs += [{"family": MONO_FAMILY, "delta": 0.0, "seed": int(s)}
-                 for s in section["seeds"]]
-    for family in section["families"]:
-        for delta in section["polydispersity"]:
-            if float(delta) == 0.0:
-                continue
-            jobs += [{"family": family, "delta": float(delta), "seed": int(s)}
-                     for s in section["seeds"]]
-    return jobs
-
-
-def run_polydisperse_job(
-    family: str, delta: float, seed: int, n_particles: int, placement: str,
-    simulation: Mapping[str, Any], path: str | Path,
-) -> Path:
-    """One packing of the study, written atomically to ``path``.
-
-    The sizes come from ``jamming.packing.diameters_for`` (mono for family "mono"),
-    the protocol from ``simulation``. The file has length-1 dimensions (family,
-    polydispersity, seed). Raises ValueError for an unsupported size set (before any
-    work); a packing that does not converge is written with its status.
-    """
-    import numpy as np
-
-    from .io import provenance_attrs, write_dataset
-    from .jamming import ProtocolSettings, jam_dataset, jam_packing
-    from .jamming.packing import diameters_for
-
-    settings = ProtocolSettings.from_mapping(
-        {"protocol": simulation["protocol"], "law": simulation["law"],
-         **simulation["protocol_settings"]}
-    )
-    if family == MONO_FAMILY or float(delta) == 0.0:
-        d = np.ones(int(n_particles))
-    else:
-        d = diameters_for(n_particles, seed, family, delta, placement=placement)
-    result = jam_packing(1.0, 0.0, seed, n_particles, settings, diameters=d)
-    ds = jam_dataset(result).squeeze(("Rr", "Xs"), drop=True)
-    ds = ds.drop_vars(["n_small"]).expand_dims(family=[family], polydispersity=[float(delta)])
-    ds = ds.transpose("family", "polydispersity", "seed")
-    ds.attrs.update(provenance_attrs("loosejam: one packing of the polydisperse study"))
-    ds.attrs["placement"] = placement
-    out = write_dataset(ds, path)
-    o = result.outcome
-    print(f"[polydisperse] {family} delta={delta} seed={seed}: {o.status} "
-          f"phi_j={o.phi_j:.7f} cpu={result.cpu_seconds:.1f}s {o.reason}", file=sys.stderr)
+        points.append((MONO_FAMILY, 0.0))
+    points += [(family, float(delta)) for family in section["families"]
+               for delta in section["polydispersity"] if float(delta) != 0.0]
+    out = []
+    for family, delta in points:
+        for seed in section["seeds"]:
+            point = {"family": family, "delta": delta, "placement": section["placement"]}
+            spec = {"kind": "polydisperse", "n_particles": n, "seed": int(seed),
+                    "point": point, "simulation": simulation, "positions": False}
+            out.append(Job("polydisperse", spec, (f"polydisperse_{simulation['protocol']}",),
+                           point_stem(n, point, int(seed)),
+                           "mono" if family == MONO_FAMILY else "polydisperse"))
     return out
 
 
@@ -78,8 +47,8 @@ def write_polydisperse_theory(config: Mapping[str, Any], path: str | Path) -> Pa
     ``config``: the validated config's ``theory`` and ``polydisperse`` sections (the
     Snakefile validates once; this function does not validate again).
     """
-    from .io import provenance_attrs, write_dataset
-    from .theory.polydisperse import polydisperse_theory_dataset
+    from ..io import provenance_attrs, write_dataset
+    from ..theory.polydisperse import polydisperse_theory_dataset
 
     section, theory = config["polydisperse"], config["theory"]
     ds = polydisperse_theory_dataset(
@@ -91,8 +60,8 @@ def write_polydisperse_theory(config: Mapping[str, Any], path: str | Path) -> Pa
     # how much the finite size set moves phi_RCP from the untruncated family's.
     import numpy as np
 
-    from .jamming.packing import diameters_for
-    from .theory.mixture import phi_rcp_mixture
+    from ..jamming.packing import diameters_for
+    from ..theory.mixture import phi_rcp_mixture
 
     n = int(section["n_particles"])
     sizes = np.full((ds.sizes["closure"], ds.sizes["family"], ds.sizes["polydispersity"]),
@@ -125,12 +94,10 @@ def write_polydisperse(
     one summary line per point (the table the docs quote). ``config``: the validated
     config's sections (the Snakefile validates once; this function does not again).
     """
-    import numpy as np
     import xarray as xr
 
-    from .analysis.polydisperse import polydisperse_statistics
-    from .io import provenance_attrs, write_dataset
-    from .status import STATUS_FLAGS, status_attrs
+    from ..analysis.polydisperse import polydisperse_statistics
+    from ..io import provenance_attrs, write_dataset
 
     section = config["polydisperse"]
     families = list(section["families"])
@@ -142,26 +109,10 @@ def write_polydisperse(
             key = (str(f.family.values[0]), float(f.polydispersity[0]), int(f.seed[0]))
             loaded[key] = {n: f[n].values.item() for n in PER_PACKING}
             loaded[key]["status_reason"] = str(f.status_reason.values.item())
-    shape = (len(families), len(deltas), len(seeds))
-    data = {n: np.full(shape, np.nan) for n in PER_PACKING if n != "status"}
-    status = np.full(shape, STATUS_FLAGS["missing"], dtype=np.int8)
-    reason = np.full(shape, "never ran", dtype=object)
-    for a, family in enumerate(families):
-        for b, delta in enumerate(deltas):
-            for c, seed in enumerate(seeds):
-                found = loaded.get((MONO_FAMILY if delta == 0.0 else family, delta, seed))
-                if found is None:
-                    continue
-                for name in data:
-                    data[name][a, b, c] = found[name]
-                status[a, b, c] = found["status"]
-                reason[a, b, c] = found["status_reason"]
-    dims = ("family", "polydispersity", "seed")
-    ds = xr.Dataset({n: (dims, v) for n, v in data.items()},
-                    coords={"family": families, "polydispersity": deltas, "seed": seeds})
-    ds["status"] = (dims, status)
-    ds["status"].attrs.update(status_attrs())
-    ds["status_reason"] = (dims, reason)
+    ds = fill_axes({"family": families, "polydispersity": deltas, "seed": seeds}, loaded,
+                   lambda family, delta, seed: (MONO_FAMILY if delta == 0.0 else family,
+                                                delta, seed),
+                   [n for n in PER_PACKING if n != "status"])
     ds = polydisperse_statistics(ds)
     with xr.open_dataset(theory_path) as f:
         theory = f.load()

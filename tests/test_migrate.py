@@ -1,0 +1,173 @@
+"""The archive's verified migration (loosejam archive migrate) and its ledger.
+
+A tiny archive of every study (N = 32, one seed) is jammed once with the package's
+code. Each test changes a copy of the package and runs ``loosejam archive migrate``
+(and ``verify``) with that copy first on the path, on a copy of the archive: a
+refactor that leaves every trajectory bit-identical migrates, a one-ulp change of a
+kernel constant or a reordered floating-point sum makes it refuse and change nothing,
+a hand-edited ledger entry fails ``verify``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from loosejam.archive import current_packings, source_digests
+from loosejam.archive.ledger import entry_digest, read_ledger
+from loosejam.workflow.job import run_job
+
+from .workflow_copy import ROOT
+
+PACKAGE = ROOT / "src" / "loosejam"
+N = 32
+TINY = {
+    "output_dir": "results",
+    "grid": {"size_ratio": [0.9, 1.0], "x_small": [0.0, 0.1], "seeds": [1]},
+    "simulation": {"n_particles": N, "save_positions": [{"size_ratio": 0.9, "x_small": 0.1}]},
+    "robustness": {"n_particles": N, "seeds": [1, 2], "protocols": ["extrapolate", "paper_z6"],
+                   "points": [{"size_ratio": 1.0, "x_small": 0.0},
+                              {"size_ratio": 0.9, "x_small": 0.1}]},
+    "polydisperse": {"n_particles": N, "families": ["lognormal"],
+                     "polydispersity": [0.0, 0.1], "seeds": [1, 2]},
+    "accuracy": {"methods": [{"name": "extrapolate", "protocol": "extrapolate",
+                              "knob": "pressure_floor", "levels": [1.0e-4, 1.0e-5],
+                              "n_particles": [N], "seeds": [1, 2]}],
+                 "strategy": {"method": "extrapolate", "level": 1}},
+}
+
+
+def _files(work: Path) -> dict[str, bytes]:
+    return {p.relative_to(work).as_posix(): p.read_bytes()
+            for p in sorted((work / "results").rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def archive_dir(tmp_path_factory) -> Path:
+    """A working directory with config.yaml and the tiny archive jammed by this code."""
+    work = tmp_path_factory.mktemp("archive")
+    (work / "config.yaml").write_text(yaml.safe_dump(TINY))
+    cwd = os.getcwd()
+    os.chdir(work)
+    try:
+        packings = current_packings(TINY)
+        for p in packings.values():
+            run_job(p.inputs["job"], p.paths, attrs=p.attrs(), summary=(), progress=None)
+    finally:
+        os.chdir(cwd)
+    return work
+
+
+def _copy(tmp_path: Path, archive_dir: Path, file: str = "", old: str = "",
+          new: str = "") -> Path:
+    """A copy of the archive and of the package, ``file`` edited (old -> new)."""
+    work = tmp_path / "work"
+    shutil.copytree(archive_dir, work)
+    shutil.copytree(PACKAGE, work / "src" / "loosejam",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    if file:
+        path = work / "src" / "loosejam" / file
+        text = path.read_text()
+        assert old in text, f"{old!r} not in {file}"
+        path.write_text(text.replace(old, new, 1))
+    return work
+
+
+def _loosejam(work: Path, *args: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(work / "src"),
+           "NUMBA_CACHE_DIR": str(work / ".numba_cache")}
+    return subprocess.run([sys.executable, "-m", "loosejam", "archive", *args], cwd=work,
+                          env=env, capture_output=True, text=True, timeout=900)
+
+
+def test_comment_and_docstring_edits_are_no_digest_change(tmp_path):
+    copy = tmp_path / "loosejam"
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    forces = copy / "dem" / "forces.py"
+    text = forces.read_text()
+    forces.write_text(text.replace('"""', '"""Reworded. ', 1)
+                      .replace("R_FLOOR = 1e-150", "R_FLOOR = 1e-150  # why: r = 0 guard"))
+    assert source_digests(copy) == source_digests(PACKAGE)
+
+
+def test_a_bit_identical_refactor_migrates_and_verify_checks_the_ledger(tmp_path, archive_dir):
+    before = _files(archive_dir)
+    work = _copy(tmp_path, archive_dir, "dem/forces.py",
+                 "                inv_sig = 1.0 / sig\n"
+                 "                e_ij, fn = pair_energy_force(law, 1.0 - r * inv_sig, inv_sig)",
+                 "                inv_sigma_ij = 1.0 / sig\n"
+                 "                e_ij, fn = pair_energy_force(law, 1.0 - r * inv_sigma_ij,"
+                 " inv_sigma_ij)")
+    stale = _loosejam(work, "verify", "--n", "0")
+    assert stale.returncode == 1 and "STALE" in stale.stdout, stale.stdout + stale.stderr
+    done = _loosejam(work, "migrate", "--jobs", "2")
+    assert done.returncode == 0, done.stdout + done.stderr[-3000:]
+    assert "all agree; ledger entry 1" in done.stdout
+    entries = read_ledger(work / "results" / "packings")
+    assert len(entries) == 1
+    entry = entries[0]
+    # every (study, group, composition) re-jammed: grid mono/binary, robustness
+    # extrapolate and paper_z6 mono/binary, polydisperse mono/polydisperse, accuracy
+    # mono/binary
+    strata = {tuple(r["stratum"]) for r in entry["rejammed"]}
+    assert {s[0] for s in strata} == {"grid", "robustness", "polydisperse", "accuracy"}
+    assert all(r["result"] == "bit for bit" for r in entry["rejammed"])
+    # files renamed, content untouched (each keeps its bytes, only names changed)
+    after = _files(work)
+    moved = sorted(v for k, v in after.items() if k.endswith(".nc"))
+    assert moved == sorted(v for k, v in before.items() if k.endswith(".nc"))
+    assert entry["moved"] == len(current_packings(TINY))
+    ok = _loosejam(work, "verify", "--entry", "1")
+    assert ok.returncode == 0, ok.stdout + ok.stderr[-3000:]
+    assert "ledger entry 1:" in ok.stdout and "bit for bit identical" in ok.stdout
+    # a hand-edited entry, its digests recomputed so that the chain holds: the packing
+    # no longer re-jams to what it records
+    ledger = work / "results" / "packings" / "ledger.yaml"
+    data = yaml.safe_load(ledger.read_text())
+    data["entries"][0]["rejammed"][0]["content"] = "0123456789abcdef"
+    data["entries"][0]["digest"] = entry_digest(data["entries"][0])
+    ledger.write_text(yaml.safe_dump(data, sort_keys=False))
+    forged = _loosejam(work, "verify", "--entry", "1")
+    assert forged.returncode == 1, forged.stdout
+    assert "the ledger records 0123456789abcdef" in forged.stdout
+    # an edit without recomputing the digest breaks the chain before any re-jam
+    data["entries"][0]["moved"] += 1
+    ledger.write_text(yaml.safe_dump(data, sort_keys=False))
+    broken = _loosejam(work, "verify", "--n", "0")
+    assert broken.returncode == 1 and "was edited" in broken.stdout, broken.stdout
+
+
+@pytest.mark.parametrize("file, old, new", [
+    # one ulp of a kernel constant: 0.5 -> nextafter(0.5, 1)
+    ("dem/forces.py", "            sig = 0.5 * (di + d[j])\n            if r2 < sig * sig:",
+     "            sig = 0.5000000000000001 * (di + d[j])\n            if r2 < sig * sig:"),
+    # the same floating-point sum in another order
+    ("dem/forces.py", "            r2 = dx * dx + dy * dy + dz * dz\n            sig = 0.5 * (di",
+     "            r2 = dz * dz + dy * dy + dx * dx\n            sig = 0.5 * (di"),
+], ids=["one_ulp_constant", "reordered_sum"])
+def test_a_change_of_the_bits_makes_migrate_refuse_and_change_nothing(tmp_path, archive_dir,
+                                                                      file, old, new):
+    work = _copy(tmp_path, archive_dir, file, old, new)
+    before = _files(work)
+    done = _loosejam(work, "migrate")
+    assert done.returncode == 1, done.stdout + done.stderr[-3000:]
+    line = done.stdout.strip().splitlines()[-1]
+    assert "REFUSED" in line and "re-jams differently" in line and "nothing changed" in line
+    assert "archived/recomputed" in line  # names the variable(s)
+    assert _files(work) == before
+
+
+def test_migrate_with_nothing_to_move_says_so(tmp_path, archive_dir):
+    work = _copy(tmp_path, archive_dir)
+    done = _loosejam(work, "migrate")
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "nothing to migrate" in done.stdout
+    listed = json.dumps(sorted(_files(work)))
+    assert "ledger" not in listed
