@@ -436,3 +436,31 @@ def test_the_md_cache_key_follows_the_bench_records_code_the_archive_key_does_no
     assert archive.engine_digest(compression, extra=MD_SOURCE) != md
     with pytest.raises(KeyError):
         archive.engine_digest(base, extra=[("loosejam.bench.md", "no_such_function")])
+
+
+@pytest.mark.parametrize("args, files, message", [
+    (["verify", "--configfile", "missing.yaml"], {}, "--configfile missing.yaml: no such file"),
+    (["prune", "--configfile", "bad.yaml"], {"bad.yaml": "grid: [1, 2"}, "bad.yaml: not YAML"),
+    (["verify", "--configfile", "list.yaml"], {"list.yaml": "- 1\n- 2\n"},
+     "list.yaml: a config must be a mapping"),
+    (["migrate", "--configfile", "key.yaml"], {"key.yaml": "simulation: {n_particles: -5}\n"},
+     "simulation.n_particles"),
+    (["prune", "--configfile", "key.yaml"], {"key.yaml": "no_such_key: 1\n"}, "no_such_key"),
+    (["verify", "--n", "-1"], {}, "argument --n: must be >= 0, got -1"),
+    (["verify", "--entry", "0"], {}, "argument --entry: must be >= 1, got 0"),
+    (["migrate", "--jobs", "0"], {}, "argument --jobs: must be >= 1, got 0"),
+    (["verify", "--entry", "3"], {}, "--entry must be a ledger entry 1..0, got 3"),
+])
+def test_archive_commands_reject_bad_input_in_one_line(tmp_path, args, files, message):
+    shutil.copy(ROOT / "config.yaml", tmp_path / "config.yaml")
+    (tmp_path / "config.yaml").write_text(
+        (ROOT / "config.yaml").read_text().replace("output_dir: results", "output_dir: none"))
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    done = subprocess.run([sys.executable, "-m", "loosejam", "archive", *args], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 2, done.stdout + done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert message in lines[-1], lines
+    assert "Traceback" not in done.stderr
+    assert not (tmp_path / "none").exists()  # nothing written
