@@ -263,3 +263,4 @@ rule accuracy_figure:
 # --------------------------------------------------------------------------------------
 include: "rules/polydisperse.smk"
 include: "rules/robustness.smk"
+include: "rules/finite_size.smk"

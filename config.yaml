@@ -61,3 +61,17 @@ robustness:            # snakemake --cores 2 robustness (not in all): Delta unde
   protocols: [extrapolate, paper_z6, paper_md_z6, paper_md_knee]
   protocol_settings:    # the damped compression at the slowest rate measured (docs/jamming.md)
     md_strain_rate: 1.0e-6
+
+finite_size:           # snakemake --cores 2 finite_size (not in all): phi_J from N = 500 to 50000
+  points:              # the mono reference first; O'Hern's 50:50 mixture d_s/d_l = 1/1.4 last
+    - {size_ratio: 1.0, x_small: 0.0}
+    - {size_ratio: 0.9, x_small: 0.1}
+    - {size_ratio: 0.7142857142857143, x_small: 0.5}
+  sizes:               # N and its seeds 1..n_seeds (N = 5000 packings are shared with robustness)
+    - {n_particles: 500, n_seeds: 10}
+    - {n_particles: 1000, n_seeds: 10}
+    - {n_particles: 2000, n_seeds: 10}
+    - {n_particles: 5000, n_seeds: 10}
+    - {n_particles: 10000, n_seeds: 6}
+    - {n_particles: 20000, n_seeds: 6}
+    - {n_particles: 50000, n_seeds: 4}

@@ -212,6 +212,41 @@ VARIABLES: dict[str, dict[str, str]] = {
     "n_packings": {"long_name": "number of packings averaged in the panel", "units": "1"},
     "r": {"long_name": "centre distance r / d_l (bin centre)", "units": "d_l"},
     "shell": {"long_name": "neighbour-shell window of the peak", "units": "1"},
+    # the finite-size study (results/finite_size.nc; loosejam.workflow.finite_size)
+    "peak_memory_mb": {"long_name": "peak resident memory of the packing's job",
+                       "units": "MB"},
+    "peak_memory_mb_max": {"long_name": "largest peak memory of a job at this N",
+                           "units": "MB"},
+    "cpu_seconds_median": {"long_name": "median CPU seconds of one phi_J at this N",
+                           "units": "s"},
+    "force_evaluations_median": {"long_name": "median force evaluations of one phi_J at "
+                                 "this N", "units": "1"},
+    "phi_inf": {"long_name": "phi_J extrapolated to N -> infinity, phi_inf - a N^-omega",
+                "units": "1"},
+    "phi_inf_err": {"long_name": "standard error of phi_inf", "units": "1"},
+    "finite_size_coefficient": {"long_name": "coefficient a of phi_J = phi_inf - a N^-omega",
+                                "units": "1"},
+    "shift_exponent": {"long_name": "exponent omega of phi_J = phi_inf - a N^-omega "
+                       "(shared by the points)", "units": "1"},
+    "shift_exponent_err": {"long_name": "standard error of omega", "units": "1"},
+    "large_n_chi2_red": {"long_name": "chi^2 per degree of freedom of the large-N fit",
+                         "units": "1"},
+    "delta_inf": {"long_name": "Delta of the N -> infinity limits", "units": "1"},
+    "delta_inf_err": {"long_name": "standard error of delta_inf", "units": "1"},
+    "sd_exponent": {"long_name": "exponent nu of the per-seed s.d. = A N^-nu", "units": "1"},
+    "sd_exponent_err": {"long_name": "standard error of nu", "units": "1"},
+    "sd_prefactor": {"long_name": "prefactor A of the per-seed s.d. = A N^-nu", "units": "1"},
+    "n_paper_scatter": {"long_name": "N at which the s.d. law reaches the paper's 1.3e-4",
+                        "units": "1"},
+    "n_paper_scatter_err": {"long_name": "standard error of n_paper_scatter", "units": "1"},
+    "cpu_seconds_exponent": {"long_name": "exponent of CPU seconds per phi_J against N",
+                             "units": "1"},
+    "cpu_seconds_exponent_err": {"long_name": "standard error of cpu_seconds_exponent",
+                                 "units": "1"},
+    "force_evaluations_exponent": {"long_name": "exponent of force evaluations per phi_J "
+                                   "against N", "units": "1"},
+    "force_evaluations_exponent_err": {"long_name": "standard error of "
+                                       "force_evaluations_exponent", "units": "1"},
 }
 
 

@@ -15,6 +15,8 @@ from typing import Any
 
 #: variables not compared: CPU time is measured, not computed.
 NOT_COMPARED = frozenset({"cpu_seconds"})
+#: global attributes that are measurements of the run, not results (as ``cpu_seconds``).
+MEASURED_ATTRS = ("peak_memory_mb",)
 #: global attributes that hold a file's key (the key of the code that made it).
 KEY_ATTRS = ("archive_key", "archive_key_inputs")
 
@@ -24,15 +26,15 @@ def differences(archived: Path, fresh: Path, rtol: float = 0.0) -> list[str]:
     ``rtol``, see ``ROUNDOFF_RTOL``, if it is not 0), dtypes, variable attributes and the
     job's global attributes. Not compared: provenance (who made a file, when), the key
     attributes (the key of the code that made each file: a migrated file keeps its
-    own) and, in ``settings_json``, the knobs only one file records (a protocol that
-    now reads fewer knobs); the knobs both record must be equal."""
+    own), ``MEASURED_ATTRS`` and, in ``settings_json``, the knobs only one file records
+    (a protocol that now reads fewer knobs); the knobs both record must be equal."""
     import numpy as np
     import xarray as xr
 
     from ..io import provenance_attrs
 
     skip_attrs = set(provenance_attrs("-")) | {"history", "date_created", "settings_json",
-                                               *KEY_ATTRS}
+                                               *KEY_ATTRS, *MEASURED_ATTRS}
     out = []
     with xr.open_dataset(archived, mask_and_scale=False) as a, \
             xr.open_dataset(fresh, mask_and_scale=False) as b:

@@ -275,6 +275,7 @@ def migrate(config: Mapping[str, Any], jobs: int = 1, dry_run: bool = False,
             records.append({"packing": packing.name, "studies": list(packing.studies),
                             "stratum": list(stratum), "n_particles": packing.job.n_particles,
                             "result": result, "cpu_seconds": round(cpu, 1),
+                            "roundoff": sorted({d.split()[0] for d in found}),
                             "phi_j": _phi_j(fresh[0]), "content": content_digest(fresh[0])})
     manifest, sources = [], set()
     for path, packing in pending.items():

@@ -29,7 +29,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ..workflow import accuracy, grid, polydisperse, robustness
+from ..workflow import accuracy, finite_size, grid, polydisperse, robustness
 from ..workflow.job import Job
 from .source import library_versions, source_digests
 
@@ -38,7 +38,8 @@ KEY_VERSION = 2
 KEY_CHARS = 12
 #: every study whose packings are archived: name -> jobs(config).
 STUDIES = {"grid": grid.jobs, "robustness": robustness.jobs,
-           "polydisperse": polydisperse.jobs, "accuracy": accuracy.jobs}
+           "polydisperse": polydisperse.jobs, "accuracy": accuracy.jobs,
+           "finite_size": finite_size.jobs}
 
 
 class ArchiveError(RuntimeError):

@@ -467,3 +467,52 @@ properties:
           simulation's protocol_settings (e.g. md_strain_rate for a faster CI run).
         type: object
         default: {}
+  finite_size:
+    description: >
+      The finite-size study (snakemake --cores 2 finite_size, not part of all): phi_J
+      under the simulation's protocol at several N, for the N -> infinity limit, the
+      scatter against N and the cost of one phi_J (results/finite_size.nc,
+      figures/finite_size.pdf/.png). Packings are the archive's: an N = 5000 packing
+      another study made with the same key is reused.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      points:
+        description: >
+          Compositions, the mono reference first (Delta is relative to it, paired by
+          seed); default: mono, (0.9, 0.1) and O'Hern's 50:50 mixture d_s/d_l = 1/1.4.
+        type: array
+        minItems: 2
+        items:
+          type: object
+          additionalProperties: false
+          required: [size_ratio, x_small]
+          properties:
+            size_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
+            x_small: {type: number, minimum: 0, maximum: 1}
+        default:
+          - {size_ratio: 1.0, x_small: 0.0}
+          - {size_ratio: 0.9, x_small: 0.1}
+          - {size_ratio: 0.7142857142857143, x_small: 0.5}
+      sizes:
+        description: >
+          The N of the study and how many seeds (1, 2, ..., n_seeds) each gets; at least
+          3 sizes (the fits have 2 or 3 parameters per point).
+        type: array
+        minItems: 3
+        items:
+          type: object
+          additionalProperties: false
+          required: [n_particles, n_seeds]
+          properties:
+            n_particles: {type: integer, minimum: 16, maximum: 1000000}
+            n_seeds: {type: integer, minimum: 2, maximum: 1000}
+        default:
+          - {n_particles: 500, n_seeds: 10}
+          - {n_particles: 1000, n_seeds: 10}
+          - {n_particles: 2000, n_seeds: 10}
+          - {n_particles: 5000, n_seeds: 10}
+          - {n_particles: 10000, n_seeds: 6}
+          - {n_particles: 20000, n_seeds: 6}
+          - {n_particles: 50000, n_seeds: 4}

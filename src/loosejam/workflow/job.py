@@ -163,13 +163,22 @@ TITLES = {"packing": "loosejam: one jammed packing",
           "accuracy": "loosejam: one start of the accuracy study"}
 
 
+def peak_memory_mb() -> float:
+    """The process's peak resident memory so far, in MB (10^6 bytes; Linux reports kB)."""
+    import resource
+
+    return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 1e6, 1)
+
+
 def run_job(spec: Mapping[str, Any], outputs: Sequence[str | Path],
             attrs: Mapping[str, str] | None = None, summary=None, progress=None,
             diameters=None) -> list[Path]:
     """Run one job spec and write its file(s) atomically: every study's jam job.
 
     ``outputs``: one path per output (two for ``paper_md``, in ``MD_OUTPUTS`` order);
-    ``attrs``: extra global attributes of every output (the archive key); ``summary``:
+    ``attrs``: extra global attributes of every output (the archive key), besides the
+    provenance and ``peak_memory_mb`` (the job's peak memory, a measurement like the CPU
+    seconds: the archive does not compare it); ``summary``:
     streams that get the job's summary line(s) (default: sys.stdout, which Snakemake
     shows on the terminal); ``progress``, ``diameters`` as in :func:`compute`. Returns the paths
     written. Raises ValueError for a wrong number of outputs or bad input (before any
@@ -183,6 +192,7 @@ def run_job(spec: Mapping[str, Any], outputs: Sequence[str | Path],
     written = []
     for ds, path in zip(datasets, outputs, strict=True):
         ds.attrs.update(provenance_attrs(TITLES[spec["kind"]]))
+        ds.attrs["peak_memory_mb"] = peak_memory_mb()
         ds.attrs.update(attrs or {})
         written.append(write_dataset(ds, path))
     for stream in (sys.stdout,) if summary is None else summary:
