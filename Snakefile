@@ -21,8 +21,8 @@ import sys
 from snakemake.utils import min_version
 
 from loosejam import archive
-from loosejam.config import validate_config
 from loosejam.io import source_hash
+from loosejam.preflight import check_workflow_config
 from loosejam.workflow import accuracy_jobs, canonical_point
 
 min_version("8.0")
@@ -31,10 +31,12 @@ min_version("8.0")
 configfile: "config.yaml"
 
 
-# The one validation (the package's JSON schema, the same as loosejam jam's): one
-# short message naming the key and the allowed range. `config` becomes the one
-# filled copy: every default written out, so a rule's params see every setting.
-config.update(validate_config(config))
+# The one validation (the package's JSON schema, the same as loosejam jam's, and
+# loosejam.preflight: a named grid, N against the box and the memory, save_positions
+# on the grid): one short message naming the key and the allowed range. `config`
+# becomes the one filled copy: every default written out, so a rule's params see
+# every setting.
+config.update(check_workflow_config(config))
 
 SOURCE = source_hash()
 # Numba's cache belongs to the workflow (git-ignored) and is keyed by the source hash:

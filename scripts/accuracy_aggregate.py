@@ -1,10 +1,8 @@
 """Snakemake script: the accuracy runs and their statistics -> results/accuracy_cost.nc."""
 
-import sys
-
+from loosejam.io import rule_script
 from loosejam.workflow import aggregate_accuracy
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
+with rule_script(snakemake):  # noqa: F821
     aggregate_accuracy(snakemake.params.config, list(snakemake.input),  # noqa: F821
                        snakemake.output[0])  # noqa: F821

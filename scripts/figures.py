@@ -1,11 +1,9 @@
 """Snakemake script: Figures 1a, 1b, 2 and valley.csv from the datasets -> figures/."""
 
-import sys
-
 from loosejam.figures import make_figures
+from loosejam.io import rule_script
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
+with rule_script(snakemake):  # noqa: F821
     make_figures(
         snakemake.input.phi_rcp, snakemake.input.theory,  # noqa: F821
         snakemake.input.valley, snakemake.input.pair_correlation,  # noqa: F821

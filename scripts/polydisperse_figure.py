@@ -1,9 +1,7 @@
 """Snakemake script: results/polydisperse.nc -> figures/polydisperse.pdf/.png."""
 
-import sys
-
 from loosejam.figures.polydisperse import make_polydisperse_figure
+from loosejam.io import rule_script
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
+with rule_script(snakemake):  # noqa: F821
     make_polydisperse_figure(snakemake.input[0], snakemake.params.stem)  # noqa: F821

@@ -1,9 +1,7 @@
 """Snakemake script: the theory of the polydisperse study -> results/polydisperse_theory.nc."""
 
-import sys
-
+from loosejam.io import rule_script
 from loosejam.workflow_polydisperse import write_polydisperse_theory
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
+with rule_script(snakemake):  # noqa: F821
     write_polydisperse_theory(snakemake.params.config, snakemake.output[0])  # noqa: F821

@@ -1,9 +1,7 @@
 """Snakemake script: solve the theory on the configured grid -> results/theory.nc."""
 
-import sys
-
+from loosejam.io import rule_script
 from loosejam.workflow import write_theory
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
+with rule_script(snakemake):  # noqa: F821
     write_theory(snakemake.params.config, snakemake.output[0])  # noqa: F821

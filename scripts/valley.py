@@ -1,9 +1,7 @@
 """Snakemake script: the valley verdict of results/phi_rcp.nc -> results/valley.nc."""
 
-import sys
-
+from loosejam.io import rule_script
 from loosejam.workflow import write_valley
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
+with rule_script(snakemake):  # noqa: F821
     write_valley(snakemake.input[0], snakemake.output[0])  # noqa: F821

@@ -16,18 +16,34 @@
 
 --set overrides a field of the protocol settings (config.yaml's
 simulation.protocol_settings; numbers are parsed as ints or floats, true/false and
-JSON as JSON). Every value is checked against the config schema before any work; a
-bad one ends in one line naming the flag, the value and the allowed range (exit
-status 2). Progress goes to stderr, the packing's summary line to stdout.
+JSON as JSON). Every value is checked before any work (the config schema, and
+loosejam.preflight: N against the box and the memory, a composition that rounds to
+no small or no large sphere, an --out that cannot be written); a bad one ends in
+one line naming the flag, the value and the allowed range. Progress goes to
+stderr, the packing's summary line to stdout. The numba kernels are those of the
+workflow's cache (.numba_cache/<source hash> of the checkout, unless
+NUMBA_CACHE_DIR is set); their compilation or loading is reported on stderr and
+is not counted in cpu=.
+
+Exit status of jam: 0 ok; 1 an unexpected error; 2 bad input (nothing ran);
+3 the packing did not converge within its budget, 4 it failed (the file is
+written, with its status); 130 stopped by SIGINT (Ctrl-C), 143 by SIGTERM: the job
+ends within a second, prints one line and leaves no file (loosejam.interrupt).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
 from .config import ConfigError, parse_overrides, settings_schema, validate_config
+
+#: exit status of ``loosejam jam`` per packing status (the interrupted ones: 128 + signal).
+EXIT_STATUS = {"ok": 0, "not converged": 3, "failed": 4}
+#: exit status for input rejected before any work.
+EXIT_BAD_INPUT = 2
 
 #: config key (prefix) -> the jam flag that sets it, for error messages.
 _FLAGS = {
@@ -65,8 +81,11 @@ def build_parser() -> argparse.ArgumentParser:
                      help="number fractions of --diameters, comma list summing to 1")
     jam.add_argument("--seed", type=int, required=True,
                      help="random seed, 0 <= seed <= 2147483647 (stored as int32)")
-    jam.add_argument("--n", type=int, required=True, help="number of spheres N (>= 2)")
-    jam.add_argument("--out", type=Path, required=True, help="output netCDF file")
+    jam.add_argument("--n", type=int, required=True,
+                     help="number of spheres N (>= 12 for a mono packing: the box must "
+                     "hold 2 d_max; more for few large spheres)")
+    jam.add_argument("--out", type=Path, required=True,
+                     help="output netCDF file (its folder must exist and be writable)")
     jam.add_argument("--protocol", default=None,
                      help=f"one of {', '.join(fields['protocol']['enum'])} "
                      f"(default {fields['protocol']['default']})")
@@ -170,6 +189,8 @@ def jam_sizes(args: argparse.Namespace):
 
 
 def _flag_message(exc: ConfigError) -> str:
+    if exc.key.startswith("--"):
+        return f"{exc.key} {exc.problem}"
     for prefix, flag in _FLAGS.items():
         if exc.key == prefix or exc.key.startswith(prefix + "."):
             return f"{flag}: {exc.problem}"
@@ -179,37 +200,96 @@ def _flag_message(exc: ConfigError) -> str:
     return str(exc)
 
 
+def use_workflow_kernel_cache() -> None:
+    """Point numba at the workflow's kernel cache, .numba_cache/<source hash> of the
+    checkout this package runs from (the Snakefile's), unless NUMBA_CACHE_DIR is set
+    or the package is not in a checkout. Must run before numba is imported."""
+    if "NUMBA_CACHE_DIR" in os.environ:
+        return
+    root = Path(__file__).resolve().parents[2]
+    if (root / "Snakefile").is_file():
+        from .io import source_hash
+
+        os.environ["NUMBA_CACHE_DIR"] = str(root / ".numba_cache" / source_hash())
+
+
+def _check_jam(args: argparse.Namespace, config: dict, binary: bool) -> None:
+    """loosejam.preflight's checks of one jam call (raise ConfigError naming the flag)."""
+    from .preflight import check_composition, check_output, check_particles
+
+    points = [(args.size_ratio, args.x_small)] if binary else []
+    check_particles(args.n, points, config["simulation"], key="--n")
+    if binary:
+        n_small = check_composition(args.n, args.size_ratio, args.x_small, key="--x-small")
+        made = n_small / args.n
+        if made != args.x_small and args.size_ratio < 1.0:
+            print(f"loosejam jam: X_s = {args.x_small:g} at N = {args.n} is {n_small} small "
+                  f"spheres: the packing has X_s = {made:.6g} (floor(X_s N + 1/2))",
+                  file=sys.stderr)
+    check_output(args.out)
+
+
+def jam(args: argparse.Namespace) -> int:
+    """``loosejam jam``: check, jam in an interruptible child, report; the exit status."""
+    from .interrupt import Interrupted, write_packing
+
+    try:
+        diameters, attrs = jam_sizes(args)
+        config = jam_config(args)
+        from .jamming import composition
+
+        composition(args.n, args.size_ratio, args.x_small)
+        _check_jam(args, config, diameters is None)
+    except ConfigError as exc:
+        print(f"loosejam jam: error: {_flag_message(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except (ValueError, TypeError) as exc:
+        print(f"loosejam jam: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    from .workflow import run_jam_job
+
+    try:
+        compiled = write_packing(
+            args.out, run_jam_job, size_ratio=args.size_ratio, x_small=args.x_small,
+            seed=args.seed, simulation=config["simulation"],
+            save_positions=args.save_positions, attrs=attrs, diameters=diameters)
+    except Interrupted as exc:
+        print(f"loosejam jam: {exc}: stopped, {args.out} not written", file=sys.stderr)
+        return exc.exit_status
+    print(f"loosejam jam: numba kernels compiled or loaded in {compiled:.1f} s CPU "
+          "(not in cpu=)", file=sys.stderr)
+    return packing_exit_status(args.out)
+
+
+def packing_exit_status(path: str | Path) -> int:
+    """``EXIT_STATUS`` of the packing file's status (0 ok, 3 not converged, 4 failed)."""
+    import xarray as xr
+
+    from .status import STATUS_FLAGS
+
+    with xr.open_dataset(path) as ds:
+        code = int(ds["status"].values.ravel()[0])
+    name = {v: k for k, v in STATUS_FLAGS.items()}[code]
+    return EXIT_STATUS.get(name, 1)
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the exit status (2 for bad input)."""
+    """Entry point; returns the exit status (see the module docstring)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["bench"]:
         from .bench import main as bench_main
 
         return bench_main(argv[1:])
     args = build_parser().parse_args(argv)
-    if args.command == "warm":
-        warm()
-        return 0
     if args.command == "archive":
         from . import archive
 
         return archive.main(args)
-    from .jamming import composition
-    from .workflow import run_jam_job
-
-    try:
-        diameters, attrs = jam_sizes(args)
-        config = jam_config(args)
-        composition(args.n, args.size_ratio, args.x_small)
-    except ConfigError as exc:
-        print(f"loosejam jam: error: {_flag_message(exc)}", file=sys.stderr)
-        return 2
-    except (ValueError, TypeError) as exc:
-        print(f"loosejam jam: error: {exc}", file=sys.stderr)
-        return 2
-    run_jam_job(args.size_ratio, args.x_small, args.seed, config["simulation"],
-                args.save_positions, args.out, attrs=attrs, diameters=diameters)
-    return 0
+    use_workflow_kernel_cache()
+    if args.command == "warm":
+        warm()
+        return 0
+    return jam(args)
 
 
 if __name__ == "__main__":

@@ -14,13 +14,16 @@ coordinates as char labels (CF 6.1), and adds a ``history`` line. Units follow t
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
 import subprocess
+import sys
 import tempfile
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -284,6 +287,11 @@ def git_commit(path: str | os.PathLike[str] = ".") -> str:
     return commit + ("+dirty" if dirty else "")
 
 
+@functools.lru_cache(maxsize=1)
+def _code_digest() -> str:
+    return code_digest()
+
+
 def library_versions() -> str:
     """Versions of the numerical libraries, as one netCDF-safe string."""
     import numba
@@ -296,14 +304,46 @@ def library_versions() -> str:
     )
 
 
+def code_digest(root: str | os.PathLike[str] | None = None) -> str:
+    """16 hex digits of the SHA-256 of the package's code: what produced a dataset.
+
+    Every module under ``root`` (default: the imported package) is parsed and dumped
+    without docstrings, comments, blank lines or line numbers, so an edit of the
+    documentation alone does not change the digest and any edit of the code does.
+    Unlike the checkout's commit (which moves with every commit, even of a README),
+    it is the same in every clone of the same code: a rebuild rewrites no byte.
+    Raises SyntaxError for a module that does not parse.
+    """
+    import ast
+
+    root = Path(__file__).parent if root is None else Path(root)
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        tree = ast.parse(path.read_bytes(), str(path))
+        for node in ast.walk(tree):
+            body = getattr(node, "body", None)
+            if isinstance(body, list) and body and isinstance(body[0], ast.Expr) \
+                    and isinstance(body[0].value, ast.Constant) \
+                    and isinstance(body[0].value.value, str):
+                node.body = body[1:] or [ast.Pass()]
+        digest.update(path.relative_to(root).as_posix().encode())
+        digest.update(ast.dump(tree, include_attributes=False).encode())
+    return digest.hexdigest()[:16]
+
+
 def provenance_attrs(title: str, config: Mapping[str, Any] | None = None) -> dict[str, str]:
-    """Global attributes every loosejam dataset carries."""
+    """Global attributes every loosejam dataset carries.
+
+    Provenance names what produced the data (``code_digest``: the package's code,
+    ``library_versions``, ``config_json``), never the checkout's commit or the time,
+    so that rebuilding a dataset with the same code and inputs gives the same bytes.
+    """
     attrs = {
         "Conventions": "CF-1.8",
         "title": title,
         "references": PAPER_REFERENCE,
         "source": f"loosejam {__version__}",
-        "git_commit": git_commit(Path(__file__).parent),
+        "code_digest": _code_digest(),
         "library_versions": library_versions(),
     }
     if config is not None:
@@ -400,3 +440,103 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
         raise
     return path
 
+
+
+# --------------------------------------------------------------------------------------
+# File modes, damaged inputs and the Snakemake scripts' frame.
+# --------------------------------------------------------------------------------------
+
+def umask_mode() -> int:
+    """The mode a new regular file gets under the current umask: 0o666 & ~umask.
+
+    Read (and restored at once) with os.umask, the only way POSIX offers to read it.
+    """
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def follow_umask(*paths: str | os.PathLike[str]) -> None:
+    """Give each existing file among ``paths`` the mode the umask asks for.
+
+    Why: ``tempfile.mkstemp`` (the atomic writers' temp file) always creates 0600,
+    whatever the umask, and a rename keeps that mode: on a shared file system nobody
+    else could read the results. Folders and missing paths are left alone. Raises
+    OSError as chmod does (a file of another owner).
+    """
+    mode = umask_mode()
+    for path in paths:
+        path = Path(path)
+        if path.is_file():
+            os.chmod(path, mode)
+
+
+class DamagedInput(RuntimeError):
+    """An input dataset that cannot be read; it was removed so the next run rebuilds it.
+
+    ``path``: the file; the message is the one line a rule's log gets.
+    """
+
+    def __init__(self, path: str | os.PathLike[str], reason: str):
+        self.path = Path(path)
+        super().__init__(f"{self.path} is unreadable ({reason}): removed; rerun snakemake "
+                         "to rebuild it")
+
+
+def read_dataset(path: str | os.PathLike[str], remove_damaged: bool = True) -> xr.Dataset:
+    """Load the netCDF dataset at ``path`` into memory (the file is closed again).
+
+    A file that cannot be read (truncated, garbage, not netCDF, empty) raises
+    DamagedInput naming it, after removing it when ``remove_damaged``: Snakemake then
+    sees the output missing and rebuilds it on the next run, without --forcerun.
+    A missing file raises FileNotFoundError (nothing to repair).
+    """
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no such file")
+    try:
+        with xr.open_dataset(path) as ds:
+            return ds.load()
+    except (OSError, ValueError, KeyError, IndexError, RuntimeError, TypeError) as exc:
+        if remove_damaged:
+            path.unlink(missing_ok=True)
+        reason = " ".join(f"{type(exc).__name__}: {exc}".split())
+        raise DamagedInput(path, reason[:120]) from None
+
+
+@contextmanager
+def rule_script(smk, check: Sequence[str | os.PathLike[str]] | None = None):
+    """The frame of every Snakemake ``script:`` of loosejam (scripts/*.py).
+
+    Inside it sys.stderr is the rule's log (``smk.log[0]``); the netCDF files among
+    ``check`` (default: every ``.nc`` input of the rule) are read first
+    (``read_dataset``), so a damaged one stops the job with one line naming it, in
+    the log and on the terminal, and is removed so that the next run rebuilds it.
+    Every output then gets the umask's mode (``follow_umask``). History lines of
+    the datasets carry SOURCE_DATE_EPOCH (0 unless set): a rebuild with the same
+    code and inputs writes the same bytes. Any other exception's traceback goes to
+    the log and the exception propagates (the job fails, Snakemake says so).
+    """
+    import traceback
+
+    os.environ.setdefault("SOURCE_DATE_EPOCH", "0")
+    inputs = [f for f in smk.input if str(f).endswith(".nc")] if check is None else check
+    with open(smk.log[0], "w") as log:
+        sys.stderr = log
+        try:
+            for path in inputs:
+                read_dataset(path)
+            yield log
+        except DamagedInput as exc:
+            print(f"error: {exc}", file=log, flush=True)
+            sys.stderr = sys.__stderr__
+            raise SystemExit(f"error: {exc}") from None
+        except SystemExit:
+            raise
+        except BaseException:
+            traceback.print_exc(file=log)
+            log.flush()
+            raise
+        finally:
+            sys.stderr = sys.__stderr__
+    follow_umask(*smk.output)

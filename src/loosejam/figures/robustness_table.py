@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .style import provenance_from_attrs, write_text_lines
+from .style import made_by_line, provenance_from_attrs, write_text_lines
 
 COLUMNS = ("size_ratio", "x_small", "protocol", "n_ok", "phi_j_mean", "phi_j_sd", "delta",
            "delta_err", "paper_depth_sigma", "crystal_fraction_max", "max_overlap_max")
@@ -63,7 +63,7 @@ def write_robustness_csv(ds: xr.Dataset, path: str | Path,
     lines = ["# loosejam robustness study: Delta = (mean phi_J - mono mean)/mono mean per "
              "point under the same protocol; delta_err = SE paired by seed; "
              "paper_depth_sigma = (delta - paper)/delta_err",
-             f"# git_commit: {provenance.get('git_commit', 'unknown')}",
+             made_by_line(provenance),
              f"# config_sha256: {provenance.get('config_sha256', 'none')}",
              f"# n_particles: {ds.attrs.get('n_particles', 'unknown')}"]
     lines += [f"# {line}" for line in str(ds.attrs.get("summary", "")).splitlines()]

@@ -28,6 +28,8 @@ mpl.use("Agg")  # files only: never a window (Snakemake jobs and CI have no disp
 import matplotlib.pyplot as plt
 from matplotlib.colors import Normalize
 
+from ..io import umask_mode
+
 COLUMN_WIDTH = 3.4
 FULL_WIDTH = 7.0
 DPI = 300
@@ -113,27 +115,43 @@ def config_hash(config_json: str) -> str:
 def provenance_from_attrs(attrs: Mapping[str, object]) -> dict[str, str]:
     """Provenance of a figure from a dataset's global attributes (io.provenance_attrs)."""
     config_json = str(attrs.get("config_json", ""))
+    # code_digest names the code that made the dataset (io.provenance_attrs); datasets
+    # written before it carry the checkout's git_commit instead.
+    made_by = ("code_digest", str(attrs["code_digest"])) if "code_digest" in attrs else \
+        ("git_commit", str(attrs.get("git_commit", "unknown")))
     return {
-        "git_commit": str(attrs.get("git_commit", "unknown")),
+        made_by[0]: made_by[1],
         "config_sha256": config_hash(config_json) if config_json else "none",
         "source": str(attrs.get("source", "loosejam")),
         "config_json": config_json,
     }
 
 
+def made_by_line(provenance: Mapping[str, str]) -> str:
+    """The comment line of a table that names the code it was made by:
+    ``# code_digest: ...`` (``# git_commit: ...`` for datasets made before it)."""
+    key = "code_digest" if "code_digest" in provenance else "git_commit"
+    return f"# {key}: {provenance.get(key, 'unknown')}"
+
+
 def save(fig, stem: str | Path, provenance: Mapping[str, str]) -> list[Path]:
     """Write ``stem.pdf`` and ``stem.png``, byte-stable, with provenance; close ``fig``.
 
-    ``provenance``: at least ``git_commit`` and ``config_sha256`` (see
-    ``provenance_from_attrs``); every item also goes into the PNG as a text chunk.
-    Returns the two paths. Raises ValueError if either key is missing.
+    ``provenance``: ``config_sha256`` and ``code_digest`` (or, for datasets made
+    before it, ``git_commit``; see ``provenance_from_attrs``); every item also goes
+    into the PNG as a text chunk. The metadata holds no date and names no machine
+    (CreationDate/ModDate/Producer off, fixed Software), so the same figure drawn
+    again gives the same bytes. Returns the two paths. Raises ValueError if a key is
+    missing.
     """
-    for key in ("git_commit", "config_sha256"):
+    made_by = next((k for k in ("code_digest", "git_commit") if k in provenance), None)
+    for key in (made_by or "code_digest", "config_sha256"):
         if key not in provenance:
             raise ValueError(f"provenance must hold {key!r}, got keys {sorted(provenance)}")
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
-    summary = f"git {provenance['git_commit']}; config sha256 {provenance['config_sha256']}"
+    label = "code" if made_by == "code_digest" else "git"
+    summary = f"{label} {provenance[made_by]}; config sha256 {provenance['config_sha256']}"
     creator = f"{provenance.get('source', 'loosejam')} (matplotlib {mpl.__version__})"
     pdf_meta = {
         "Title": stem.name,
@@ -155,7 +173,8 @@ def save(fig, stem: str | Path, provenance: Mapping[str, str]) -> list[Path]:
 
 
 def write_text_lines(path: str | Path, lines: list[str]) -> Path:
-    """Write ``lines`` (LF-terminated) to ``path`` atomically, mode 0644; returns the path.
+    """Write ``lines`` (LF-terminated) to ``path`` atomically, mode as the umask says;
+    returns the path.
 
     A crash leaves either the old file or the new one, never half a table. Raises
     OSError as the file system does.
@@ -166,7 +185,7 @@ def write_text_lines(path: str | Path, lines: list[str]) -> Path:
     try:
         with os.fdopen(fd, "w", newline="\n") as handle:
             handle.write("\n".join(lines) + "\n")
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; a table is a shared product
+        os.chmod(tmp, umask_mode())  # mkstemp makes it 0600 whatever the umask
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .style import write_text_lines
+from .style import made_by_line, write_text_lines
 
 COLUMNS = ("Rr", "Xs", "phi_s", "n_seeds", "delta", "delta_err", "t_stat", "p_value",
            "significant")
@@ -45,7 +45,7 @@ def write_valley_csv(verdict: xr.Dataset, path: str | Path, provenance: Mapping[
     lines = ["# loosejam valley verdict: Delta = (phi_J - phi_J^mono)/phi_J^mono (Eq. 13) "
              "per grid point; SE from the seeds; Welch t-test against the mono packings; "
              "significant = |Delta| > 2 SE",
-             f"# git_commit: {provenance.get('git_commit', 'unknown')}",
+             made_by_line(provenance),
              f"# config_sha256: {provenance.get('config_sha256', 'none')}"]
     lines += [f"# {line}" for line in summary.splitlines()]
     lines.append(",".join(COLUMNS))
