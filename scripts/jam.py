@@ -18,19 +18,21 @@ import json
 import sys
 from pathlib import Path
 
-from loosejam.interrupt import Interrupted, write_packing
-from loosejam.workflow import run_jam_job
+job, out = json.loads(sys.argv[1]), Path(sys.argv[2])  # out: <output_dir>/packings/<stem>.nc
+try:  # a Ctrl-C during the imports is a KeyboardInterrupt; later ones are Interrupted
+    from loosejam.interrupt import Interrupted, write_packing
+    from loosejam.workflow import run_jam_job
 
-job = json.loads(sys.argv[1])
-out = Path(sys.argv[2])  # <output_dir>/packings/<stem>.nc
-progress_path = out.parents[1] / "logs" / "progress.log"
-progress_path.parent.mkdir(parents=True, exist_ok=True)
-with open(progress_path, "a") as progress:
-    try:
+    progress_path = out.parents[1] / "logs" / "progress.log"
+    progress_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(progress_path, "a") as progress:
         write_packing(out, run_jam_job, size_ratio=job["size_ratio"], x_small=job["x_small"],
                       seed=job["seed"], simulation=job["simulation"],
                       save_positions=job["save_positions"], attrs=job["attrs"],
                       summary=(sys.stdout, sys.stderr, progress))
-    except Interrupted as exc:
-        print(f"jam: {exc}: stopped, {out} not written", file=sys.stderr)
-        sys.exit(exc.exit_status)
+except KeyboardInterrupt:
+    print(f"jam: interrupted by SIGINT: stopped, {out} not written", file=sys.stderr)
+    sys.exit(130)
+except Interrupted as exc:
+    print(f"jam: {exc}: stopped, {out} not written", file=sys.stderr)
+    sys.exit(exc.exit_status)

@@ -219,14 +219,14 @@ def _check_jam(args: argparse.Namespace, config: dict, binary: bool) -> None:
 
     points = [(args.size_ratio, args.x_small)] if binary else []
     check_particles(args.n, points, config["simulation"], key="--n")
-    if binary:
-        n_small = check_composition(args.n, args.size_ratio, args.x_small, key="--x-small")
-        made = n_small / args.n
-        if made != args.x_small and args.size_ratio < 1.0:
-            print(f"loosejam jam: X_s = {args.x_small:g} at N = {args.n} is {n_small} small "
-                  f"spheres: the packing has X_s = {made:.6g} (floor(X_s N + 1/2))",
-                  file=sys.stderr)
+    n_small = (check_composition(args.n, args.size_ratio, args.x_small, key="--x-small")
+               if binary else 0)
     check_output(args.out)
+    made = n_small / args.n
+    if binary and made != args.x_small and args.size_ratio < 1.0:  # say what is made
+        print(f"loosejam jam: X_s = {args.x_small:g} at N = {args.n} is {n_small} small "
+              f"spheres: the packing has X_s = {made:.6g} (floor(X_s N + 1/2))",
+              file=sys.stderr)
 
 
 def jam(args: argparse.Namespace) -> int:
