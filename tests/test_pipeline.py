@@ -45,7 +45,7 @@ def test_dataset_has_schema_coordinates_and_provenance(ci_run):
                      "phi_j_mean", "phi_j_sem", "delta", "delta_err", "status"):
             assert name in ds and "long_name" in ds[name].attrs
         assert ds.status.attrs["flag_meanings"] == "ok not_converged failed missing"
-        for key in ("Conventions", "title", "references", "source", "git_commit",
+        for key in ("Conventions", "title", "references", "source", "code_digest",
                     "config_json", "library_versions"):
             assert ds.attrs[key]
 

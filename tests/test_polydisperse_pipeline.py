@@ -69,14 +69,14 @@ def test_polydisperse_dataset(poly_run):
         assert bool(((cut < 0) & (cut > -1e-4)).all())
         assert bool((abs(ds.phi_rcp_sizes.sel(polydispersity=0.0) - ds.phi_rcp_mono)
                      < 1e-14).all())
-        assert ds.attrs["git_commit"] and ds.attrs["config_json"]
+        assert ds.attrs["code_digest"] and ds.attrs["config_json"]
 
 
 def test_polydisperse_figure_and_log(poly_run):
     figures = poly_run / "results_ci" / "figures"
     for ext in ("pdf", "png"):
         assert (figures / f"polydisperse.{ext}").stat().st_size > 10_000
-    assert b"git_commit" in (figures / "polydisperse.png").read_bytes()
+    assert b"code_digest" in (figures / "polydisperse.png").read_bytes()
     log = (poly_run / "results_ci" / "logs" / "polydisperse_aggregate.log").read_text()
     assert log.count("polydisperse family=") == 4
     assert "below the mono phi_J by more than 2 SE" in log

@@ -39,3 +39,25 @@ def test_outputs_rewritten_by_a_run_do_not_make_the_tree_dirty(tmp_path):
 
 def test_outside_a_repository_the_commit_is_unknown(tmp_path):
     assert git_commit(tmp_path) == "unknown"
+
+
+def test_code_digest_follows_the_code_not_its_documentation(tmp_path):
+    from loosejam.io import code_digest
+
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    (pkg / "m.py").write_text('"""Doc."""\n\ndef f(x):\n    """Twice."""\n    return 2 * x\n')
+    first = code_digest(pkg)
+    assert len(first) == 16 and int(first, 16) >= 0
+    # docstrings, comments and blank lines are documentation: the same digest
+    (pkg / "m.py").write_text('"""Other."""\n# why\n\n\ndef f(x):\n    """2x."""\n'
+                              '    return 2 * x  # double\n')
+    assert code_digest(pkg) == first
+    (pkg / "m.py").write_text('"""Doc."""\n\ndef f(x):\n    return 3 * x\n')
+    assert code_digest(pkg) != first
+    # a copy elsewhere (a clone) has the same digest: no path, commit or time in it
+    other = tmp_path / "clone" / "pkg"
+    other.parent.mkdir()
+    other.mkdir()
+    (other / "m.py").write_text((pkg / "m.py").read_text())
+    assert code_digest(other) == code_digest(pkg)

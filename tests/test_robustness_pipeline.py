@@ -46,7 +46,7 @@ def test_dataset_has_the_issue_layout(robustness_run):
             assert ds[name].dims == ("point", "protocol")
         assert "paired by seed" in ds.delta_err.attrs["long_name"]
         assert ds.attrs["n_particles"] == design["n_particles"]
-        assert ds.attrs["git_commit"] and ds.attrs["config_json"]
+        assert ds.attrs["code_digest"] and ds.attrs["config_json"]
 
 
 def test_dataset_numbers_follow_from_the_packings(robustness_run):

@@ -130,11 +130,11 @@ def main(argv: Sequence[str] | None = None) -> None:
         description=plain_text(__doc__),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--n", type=int, default=5000)
-    p.add_argument("--phi", type=float, default=0.66)
-    p.add_argument("--steps", type=int, default=2000)
-    p.add_argument("--skin", type=float, default=0.2)
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--n", type=int, default=5000, help="spheres N (default 5000)")
+    p.add_argument("--phi", type=float, default=0.66, help="packing fraction (default 0.66)")
+    p.add_argument("--steps", type=int, default=2000, help="FIRE steps timed (default 2000)")
+    p.add_argument("--skin", type=float, default=0.2, help="Verlet skin / d_l (default 0.2)")
+    p.add_argument("--repeats", type=int, default=3, help="timed repeats (median; default 3)")
     p.add_argument(
         "--compare", action="store_true", help="(always on) scene vs hand-written kernel"
     )

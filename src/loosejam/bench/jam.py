@@ -334,11 +334,13 @@ def main(argv: list[str] | None = None) -> None:
     """Run one study."""
     parser = argparse.ArgumentParser(prog="loosejam bench jam",
                                      description=plain_text(__doc__.splitlines()[0]))
-    parser.add_argument("study", choices=sorted(STUDIES))
+    parser.add_argument("study", choices=sorted(STUDIES),
+                        help="which study to run (the module docstring says what each prints)")
     parser.add_argument("--n", type=int, default=None, help="N (default 1000; evals 5000)")
     parser.add_argument("--seeds", default=None,
                         help="comma list (default 1,...,8; evals 1,...,5)")
-    parser.add_argument("--points", default="mono,0.9:0.1")
+    parser.add_argument("--points", default="mono,0.9:0.1",
+                        help="comma list of mono or R_r:X_s (default mono,0.9:0.1)")
     parser.add_argument("--protocols", default=",".join(DEFAULT_COMPARE),
                         help=f"compare: comma list of {sorted(PROTOCOL_VARIANTS)} (default "
                         f"{','.join(DEFAULT_COMPARE)})")

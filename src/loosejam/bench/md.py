@@ -233,14 +233,17 @@ def main(argv: list[str] | None = None) -> None:
     """``loosejam bench md``: see the module docstring."""
     parser = argparse.ArgumentParser(prog="loosejam bench md",
                                      description=plain_text(__doc__.splitlines()[0]))
-    parser.add_argument("--n", type=int, default=1000)
-    parser.add_argument("--seeds", default="1,2,3")
-    parser.add_argument("--points", default="mono,0.9:0.1")
+    parser.add_argument("--n", type=int, default=1000, help="spheres N per packing (default 1000)")
+    parser.add_argument("--seeds", default="1,2,3", help="comma list of seeds (default 1,2,3)")
+    parser.add_argument("--points", default="mono,0.9:0.1",
+                        help="comma list of mono or R_r:X_s (default mono,0.9:0.1)")
     parser.add_argument("--rates", default="1e-4,3e-5,1e-5",
                         help="strain rates (1/t0), comma list")
-    parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="compressions run in this many processes (default 1)")
     parser.add_argument("--cache", default=None, help="folder of finished compressions")
-    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a ProtocolSettings field (repeatable)")
     parser.add_argument("--naive", action="store_true",
                         help="the naive count only, no probes (the unconverged settings)")
     args = parser.parse_args(argv)
