@@ -41,7 +41,7 @@ def test_accuracy_dataset_holds_every_designed_run(accuracy_run):
         for name in ("omega", "seeds_for_3_sigma", "cpu_hours_for_3_sigma", "delta",
                      "delta_err", "theory_contour_error"):
             assert name in ds and ds[name].attrs["long_name"]
-        assert ds.attrs["git_commit"] and ds.attrs["config_json"]
+        assert ds.attrs["code_digest"] and ds.attrs["config_json"]
 
 
 def test_tighter_levels_cost_more_from_the_same_start(accuracy_run):
@@ -61,7 +61,7 @@ def test_accuracy_figure_and_summary_exist(accuracy_run):
     for ext in ("pdf", "png"):
         path = figures / f"accuracy_cost.{ext}"
         assert path.stat().st_size > 10_000
-    assert b"git_commit" in (figures / "accuracy_cost.png").read_bytes()
+    assert b"code_digest" in (figures / "accuracy_cost.png").read_bytes()
     log = (accuracy_run / "results_ci" / "logs" / "accuracy_aggregate.log").read_text()
     assert "scatter_fit point=" in log and "seeds_for_3_sigma n=128" in log
     assert "0 runs missing" in log
