@@ -46,7 +46,7 @@ def test_dataset_has_the_issue_layout(robustness_run):
             assert ds[name].dims == ("point", "protocol")
         assert "paired by seed" in ds.delta_err.attrs["long_name"]
         assert ds.attrs["n_particles"] == design["n_particles"]
-        assert ds.attrs["git_commit"] and ds.attrs["config_json"]
+        assert ds.attrs["code_digest"] and ds.attrs["config_json"]
 
 
 def test_dataset_numbers_follow_from_the_packings(robustness_run):
@@ -98,7 +98,7 @@ def test_tuning_the_damped_compression_reruns_only_its_packings(robustness_run):
     assert done.returncode == 0, done.stderr[-3000:]
     jobs = job_counts(done.stdout + done.stderr)
     # the 2 x 2 compressions (each writes both md packings), then aggregate and figure
-    assert jobs == {"robustness_md": 4, "robustness_aggregate": 1, "robustness_figure": 1,
+    assert jobs == {"jam_md": 4, "robustness_aggregate": 1, "robustness_figure": 1,
                     "robustness": 1}, done.stdout[-2000:]
 
 
@@ -123,9 +123,8 @@ def test_a_fresh_clone_keeps_the_committed_packings(robustness_run):
     # particular order: the scripts may be newer than the committed packings. Neither
     # may make Snakemake rerun them (a script: rule would: "Code has changed").
     shutil.rmtree(robustness_run / ".snakemake" / "metadata", ignore_errors=True)
-    for script in ("robustness_jam.py", "robustness_md.py"):
-        (robustness_run / "scripts" / script).touch()
+    (robustness_run / "scripts" / "jam.py").touch()
     done = snakemake(robustness_run, "robustness", "-n", *CONFIGS, timeout=300)
     assert done.returncode == 0, done.stderr[-3000:]
     jobs = job_counts(done.stdout + done.stderr)
-    assert not {"robustness_jam", "robustness_md"} & set(jobs), done.stdout[-2000:]
+    assert not {"jam", "jam_md"} & set(jobs), done.stdout[-2000:]

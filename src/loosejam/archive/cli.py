@@ -90,9 +90,10 @@ def main(args) -> int:
     """Run ``loosejam archive ...`` for parsed ``args``; returns the exit status (2 for
     a bad config or argument, with one line on stderr)."""
     from ..config import ConfigError
+    from ..preflight import check_workflow_config
 
     try:
-        config = load_workflow_config(args.configfile)
+        config = check_workflow_config(load_workflow_config(args.configfile))
         if args.action == "verify":
             return verify(config, n=args.n, entry=args.entry)
         if args.action == "migrate":

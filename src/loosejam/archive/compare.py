@@ -33,7 +33,9 @@ def differences(archived: Path, fresh: Path, rtol: float = 0.0) -> list[str]:
 
     from ..io import provenance_attrs
 
+    # git_commit: the provenance older files carry instead of code_digest
     skip_attrs = set(provenance_attrs("-")) | {"history", "date_created", "settings_json",
+                                               "git_commit",
                                                *KEY_ATTRS, *MEASURED_ATTRS}
     out = []
     with xr.open_dataset(archived, mask_and_scale=False) as a, \
