@@ -6,7 +6,7 @@
 
 import json
 
-from loosejam.jamming.protocols import ProtocolSettings, settings_read
+from loosejam.jamming import settings_for
 
 ROBUSTNESS = config["robustness"]
 ROBUSTNESS_BASE = {"law": config["simulation"]["law"],
@@ -39,8 +39,8 @@ rule robustness_jam:
         protocol="extrapolate|bisect|paper_z6",
     params:
         # only what the protocol reads: tuning the md_* knobs reruns no packing of these
-        settings=lambda wc: json.dumps(settings_read(ProtocolSettings.from_mapping(
-            {**ROBUSTNESS_BASE, "protocol": wc.protocol})), sort_keys=True),
+        settings=lambda wc: json.dumps(settings_for(
+            {**ROBUSTNESS_BASE, "protocol": wc.protocol}).fields_read(), sort_keys=True),
         job=lambda wc: json.dumps({"n": int(wc.n), "Rr": float(wc.Rr), "Xs": float(wc.Xs),
                                    "seed": int(wc.seed)}),
         source=SOURCE,

@@ -10,11 +10,10 @@ import json
 import sys
 
 from loosejam.io import write_dataset
-from loosejam.jamming import ProtocolSettings, jam_dataset
-from loosejam.jamming.dynamic import jam_md_packings
+from loosejam.jamming import jam_dataset, jam_md_packings, settings_for
 
 job = json.loads(sys.argv[1])
-settings = ProtocolSettings.from_mapping(json.loads(sys.argv[2]))
+settings = settings_for({**json.loads(sys.argv[2]), "protocol": "paper_md_z6"})
 results = jam_md_packings(job["Rr"], job["Xs"], job["seed"], job["n"], settings,
                           progress=sys.stderr)
 for name, out in zip(("paper_md_z6", "paper_md_knee"), sys.argv[3:5], strict=True):

@@ -50,8 +50,8 @@ def test_source_part_ignores_comments_docstrings_and_code_outside_the_engine(tmp
     _edit(pkg / "dem" / "forces.py", "R_FLOOR = 1e-150",
           "# a comment\n\n\nR_FLOOR = 1e-150  # another one")
     _edit(pkg / "dem" / "forces.py", '"""', '"""A rewritten module docstring.\n\n')
-    _edit(pkg / "jamming" / "protocols.py", '"""Settings from a mapping;',
-          '"""Settings, reworded, from a mapping;')
+    _edit(pkg / "jamming" / "protocols" / "driver.py", '"""A copy with some fields',
+          '"""A copy, reworded, with some fields')
     _edit(pkg / "figures" / "style.py", "DPI = 300", "DPI = 301")
     _edit(pkg / "theory" / "zaccone.py", "PHI_XATOL = 1e-15", "PHI_XATOL = 1e-14")
     _edit(pkg / "analysis" / "valley.py", "import numpy as np", "import numpy as np\nX = 1")
@@ -66,8 +66,8 @@ def test_source_part_ignores_comments_docstrings_and_code_outside_the_engine(tmp
 @pytest.mark.parametrize("file, old, new, entry", [
     ("dem/forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140", "dem/forces.py"),
     ("dem/laws.py", "import numpy as np", "import numpy as np\nX = 2", "dem/laws.py"),
-    ("jamming/protocols.py", "for _attempt in range(7):", "for _attempt in range(8):",
-     "jamming/protocols.py"),
+    ("jamming/protocols/extrapolate.py", "for _attempt in range(7):",
+     "for _attempt in range(8):", "jamming/protocols/extrapolate.py"),
     ("analysis/order.py", "import numpy as np", "import numpy as np\nX = 3", "analysis/order.py"),
     ("io.py", "ds.to_netcdf(tmp, engine=\"netcdf4\", encoding=encoding)",
      "ds.to_netcdf(tmp, engine=\"netcdf4\", encoding=encoding, format=\"NETCDF4_CLASSIC\")",
@@ -90,12 +90,13 @@ def test_source_part_changes_with_the_engine_and_only_there(tmp_path, file, old,
 def test_closure_holds_the_engine_not_benchmarks_figures_or_theory():
     names = set(archive.source_digests())
     for needed in ("dem/forces.py", "dem/fire.py", "dem/neighbours.py", "dem/laws.py",
-                   "dem/effects/__init__.py", "jamming/protocols.py", "jamming/packing.py",
+                   "dem/effects/__init__.py", "jamming/protocols/driver.py", "jamming/packing.py",
                    "jamming/job.py", "analysis/observables.py", "analysis/order.py",
                    "io.py:write_dataset", "io.py:VARIABLES", "workflow.py:run_jam_job"):
         assert needed in names
     # Of theory, only the size distributions a packing's diameters come from, and the
-    # closures that config.py (which ProtocolSettings reads its defaults from) names.
+    # closures that config.py (which the protocols' settings records read their
+    # defaults from) names.
     allowed_theory = {"theory/distributions.py", "theory/closures.py"}
     for name in names:
         assert not name.startswith(("figures/", "bench/")), name
@@ -400,8 +401,8 @@ def test_engine_digest_is_the_source_part_in_one_value(tmp_path):
     before = archive.engine_digest(_package_copy(tmp_path / "a"))
     assert len(before) == 16
     reworded = _package_copy(tmp_path / "b")
-    _edit(reworded / "jamming" / "protocols.py", '"""Settings from a mapping;',
-          '"""Settings, reworded, from a mapping;')
+    _edit(reworded / "jamming" / "protocols" / "driver.py", '"""A copy with some fields',
+          '"""A copy, reworded, with some fields')
     assert archive.engine_digest(reworded) == before
     edited = _package_copy(tmp_path / "c")
     _edit(edited / "dem" / "forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140")
@@ -422,7 +423,7 @@ def test_the_md_cache_key_follows_the_bench_records_code_the_archive_key_does_no
           'THRESHOLD_FACTORS = {"h/10": 0.2, "h*10": 10.0}')
     assert archive.engine_digest(edited) == plain
     assert archive.engine_digest(edited, extra=MD_SOURCE) != md
-    # the damped compression itself is in both (protocols.py imports jamming/dynamic.py)
+    # the damped compression itself is in both (protocols/paper_md.py imports jamming/dynamic.py)
     compression = _package_copy(tmp_path / "c")
     _edit(compression / "jamming" / "dynamic.py",
           "KNEE_FRACTIONS = (0.02, 0.05, 0.1, 0.2, 0.3)", "KNEE_FRACTIONS = (0.02, 0.05, 0.1)")

@@ -101,29 +101,33 @@ SCHEMA_TYPES = {float: "number", int: "integer", str: "string", bool: "boolean",
 
 
 def test_schema_and_protocol_settings_agree_field_by_field():
-    # The schema is the one definition of every protocol knob: each ProtocolSettings
-    # field is a schema key with the same type and default, and the other way round.
+    # The schema is the one definition of every protocol knob: each field of each
+    # registered protocol's settings record is a schema key with the same type and
+    # default, and every schema key is read by some protocol.
     import typing
     from dataclasses import MISSING, fields
 
     from loosejam.config import settings_schema
-    from loosejam.jamming import PREPARATIONS, PROTOCOLS, ProtocolSettings
+    from loosejam.jamming import PREPARATIONS, PROTOCOLS, settings_for
+    from loosejam.jamming.protocols import protocol_spec
 
     schema = settings_schema()["properties"]
-    hints = typing.get_type_hints(ProtocolSettings)
-    names = [f.name for f in fields(ProtocolSettings)]
-    assert sorted(names) == sorted(schema)
-    defaults = ProtocolSettings()
-    for f in fields(ProtocolSettings):
-        rule = schema[f.name]
-        origin = typing.get_origin(hints[f.name]) or hints[f.name]
-        assert rule["type"] == SCHEMA_TYPES[origin], f.name
-        default = f.default if f.default is not MISSING else f.default_factory()
-        assert default == rule["default"] == getattr(defaults, f.name), f.name
-        assert type(default) is origin or (origin is float and type(default) is int), f.name
-    assert tuple(schema["protocol"]["enum"]) == PROTOCOLS
-    methods = yaml.safe_load(schema_path().read_text())["properties"]["accuracy"]["properties"]
-    assert tuple(methods["methods"]["items"]["properties"]["protocol"]["enum"]) == PROTOCOLS
+    held = set()
+    for protocol in PROTOCOLS:
+        record = protocol_spec(protocol).settings
+        hints = typing.get_type_hints(record)
+        defaults = record(protocol=protocol)
+        for f in fields(record):
+            held.add(f.name)
+            rule = schema[f.name]
+            origin = typing.get_origin(hints[f.name]) or hints[f.name]
+            assert rule["type"] == SCHEMA_TYPES[origin], (protocol, f.name)
+            if f.name == "protocol":
+                continue  # each record's default is its own protocol
+            default = f.default if f.default is not MISSING else f.default_factory()
+            assert default == rule["default"] == getattr(defaults, f.name), (protocol, f.name)
+            assert type(default) is origin or (origin is float and type(default) is int), f.name
+    assert held == set(schema)
     assert tuple(schema["preparation"]["enum"]) == PREPARATIONS
     # the FIRE block lists exactly the engine's FIRE parameters (their defaults are the
     # engine's: a key left out keeps it)
@@ -136,9 +140,23 @@ def test_schema_and_protocol_settings_agree_field_by_field():
     assert schema["law"]["default"] == DEFAULT_LAW
     # the filled config's simulation section is the package's defaults
     simulation = validate_config({})["simulation"]
-    assert ProtocolSettings.from_mapping(
+    default_record = protocol_spec(schema["protocol"]["default"]).settings()
+    assert settings_for(
         {"law": simulation["law"], "protocol": simulation["protocol"],
-         **simulation["protocol_settings"]}) == defaults
+         **simulation["protocol_settings"]}) == default_record
+
+
+def test_every_protocol_list_of_the_schema_is_the_registry():
+    # simulation.protocol, accuracy.methods[].protocol and robustness.protocols name
+    # exactly the registered protocols, in registration order.
+    from loosejam.jamming import PROTOCOLS
+
+    sections = yaml.safe_load(schema_path().read_text())["properties"]
+    simulation = sections["simulation"]["properties"]["protocol"]
+    methods = sections["accuracy"]["properties"]["methods"]["items"]["properties"]["protocol"]
+    robustness = sections["robustness"]["properties"]["protocols"]["items"]
+    for rule in (simulation, methods, robustness):
+        assert tuple(rule["enum"]) == PROTOCOLS
 
 
 def test_config_yaml_repeats_no_protocol_default():
@@ -150,9 +168,9 @@ def test_config_yaml_repeats_no_protocol_default():
 
 
 def test_paper_rule_target_is_not_the_theory_target():
-    from loosejam.jamming import ProtocolSettings
+    from loosejam.config import settings_schema
 
-    assert "z_target" not in ProtocolSettings.__dataclass_fields__
+    assert "z_target" not in settings_schema()["properties"]
     config = validate_config({"theory": {"z_target": 5.0},
                               "simulation": {"protocol_settings": {"paper_z_target": 4.0}}})
     assert config["theory"]["z_target"] == 5.0

@@ -94,11 +94,11 @@ def warm() -> None:
     """Jam a 32-sphere packing once per contact law, so every kernel is in the cache."""
     import time
 
-    from .jamming import ProtocolSettings, jam_packing
+    from .jamming import jam_packing, settings_for
 
     start = time.perf_counter()
     for law in settings_schema()["properties"]["law"]["enum"]:
-        jam_packing(0.8, 0.5, 0, 32, ProtocolSettings(law=law), progress=None)
+        jam_packing(0.8, 0.5, 0, 32, settings_for({"law": law}), progress=None)
     print(f"loosejam warm: kernels ready in {time.perf_counter() - start:.1f} s",
           file=sys.stderr)
 

@@ -336,28 +336,17 @@ def packing_simulation(simulation: Mapping[str, Any]) -> dict[str, Any]:
     """Part (c): the simulation settings that reach a packing, resolved and normalised.
 
     ``simulation``: the validated config's ``simulation`` section. Returns
-    ``{"n_particles", "protocol", "law", "protocol_settings"}`` with every
-    ``ProtocolSettings`` field that the protocol reads (``settings_read``: the
-    damped-compression and paper-rule knobs only for those protocols; defaults filled;
-    ints given for float fields become floats), so equal settings written differently
-    give the same key. This mapping is what the jam job receives. Raises ValueError for
-    an unknown setting.
+    ``{"n_particles", "protocol", "law", "protocol_settings"}`` with exactly the knobs
+    the protocol reads (``loosejam.jamming.protocol_knobs``: its settings record's
+    fields; defaults filled; ints given for float fields become floats), so equal
+    settings written differently give the same key. This mapping is what the jam job
+    receives. Raises ValueError for an unknown or invalid setting.
     """
-    from .jamming.protocols import ProtocolSettings, settings_read
+    from .jamming.protocols import protocol_knobs
 
-    settings = ProtocolSettings.from_mapping(
-        {"protocol": simulation["protocol"], "law": simulation["law"],
-         **simulation["protocol_settings"]})
-    default = ProtocolSettings()
-    resolved = {}
-    for name, value in settings_read(settings).items():
-        if isinstance(getattr(default, name), float) and isinstance(value, int) \
-                and not isinstance(value, bool):
-            value = float(value)
-        resolved[name] = value
-    protocol, law = resolved.pop("protocol"), resolved.pop("law")
+    protocol, law = simulation["protocol"], simulation["law"]
     return {"n_particles": int(simulation["n_particles"]), "protocol": protocol, "law": law,
-            "protocol_settings": resolved}
+            "protocol_settings": protocol_knobs(protocol, law, simulation["protocol_settings"])}
 
 
 def key_inputs(simulation: Mapping[str, Any], size_ratio: float, x_small: float, seed: int,

@@ -50,11 +50,12 @@ def _schema() -> dict[str, Any]:
 
 
 def settings_schema() -> dict[str, Any]:
-    """JSON schema of ``loosejam.jamming.ProtocolSettings``: one object, every field.
+    """JSON schema of the protocol settings: one object, every knob of every protocol.
 
     The fields are ``simulation.protocol_settings`` of the config schema plus
     ``simulation.law`` and ``simulation.protocol``, the one definition of each
-    field's type, range and default.
+    field's type, range and default (each protocol's settings record,
+    ``loosejam.jamming.protocols``, holds the ones it reads).
     """
     simulation = _schema()["properties"]["simulation"]["properties"]
     block = copy.deepcopy(simulation["protocol_settings"])
@@ -64,7 +65,8 @@ def settings_schema() -> dict[str, Any]:
 
 
 def settings_defaults() -> dict[str, Any]:
-    """Field -> default of every ProtocolSettings field, read from the schema."""
+    """Field -> default of every protocol setting (protocol and law included), read
+    from the schema."""
     return {name: copy.deepcopy(sub["default"])
             for name, sub in settings_schema()["properties"].items()}
 
@@ -103,11 +105,12 @@ def _settings_validator():
 
 
 def check_protocol_settings(values: Mapping[str, Any]) -> None:
-    """Check a full set of ProtocolSettings fields against the schema and each other.
+    """Check protocol settings (any subset of the fields) against the schema and each other.
 
-    The one set of rules behind ``ProtocolSettings`` (its ``__post_init__``) and the
-    config's ``simulation`` section: types, ranges and enums from the schema, finite
-    numbers, and ``quench_phi >= phi_start`` (the quench goes up from the start).
+    The one set of rules behind the protocols' settings records (their
+    ``__post_init__``) and the config's ``simulation`` section: types, ranges and
+    enums from the schema, finite numbers, and ``quench_phi >= phi_start`` when both
+    are given (the quench goes up from the start).
 
     Raises:
         ValueError: ``"<field>=<value>: <what is wrong>"`` for the first bad field.
@@ -123,7 +126,7 @@ def check_protocol_settings(values: Mapping[str, Any]) -> None:
     for name, value in values.items():
         if isinstance(value, float) and not math.isfinite(value):
             raise ValueError(f"{name}={value!r}: must be a finite number")
-    if values["quench_phi"] < values["phi_start"]:
+    if {"quench_phi", "phi_start"} <= set(values) and values["quench_phi"] < values["phi_start"]:
         raise ValueError(
             f"quench_phi={values['quench_phi']!r} is below phi_start={values['phi_start']!r}: "
             "the quench goes up from the random start; set quench_phi >= phi_start"
@@ -207,17 +210,16 @@ def validate_config(config: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def settings_values(simulation: Mapping[str, Any]) -> dict[str, Any]:
-    """ProtocolSettings fields of a (validated) ``simulation`` section."""
+    """The flat protocol settings (protocol, law and every knob) of a (validated)
+    ``simulation`` section: what ``loosejam.jamming.settings_for`` takes."""
     return {"protocol": simulation["protocol"], "law": simulation["law"],
             **simulation["protocol_settings"]}
 
 
 def _check_simulation(config: Mapping[str, Any]) -> None:
     """What the schema cannot say about the protocol settings (one field against another)."""
-    from .jamming.protocols import ProtocolSettings
-
     try:
-        ProtocolSettings.from_mapping(settings_values(config["simulation"]))
+        check_protocol_settings(settings_values(config["simulation"]))
     except ValueError as exc:
         name = str(exc).split("=", 1)[0]
         key = ("simulation." + name if name in ("law", "protocol")
@@ -226,9 +228,11 @@ def _check_simulation(config: Mapping[str, Any]) -> None:
 
 
 def _check_accuracy(config: Mapping[str, Any]) -> None:
-    """What the schema cannot say about the accuracy section: names, knobs, references."""
-    from .jamming.protocols import ProtocolSettings
+    """What the schema cannot say about the accuracy section: names, knobs, references.
 
+    That a method's knob is one its protocol reads is checked where the protocols are
+    known (``loosejam.jamming.accuracy.method_settings``).
+    """
     section = config["accuracy"]
     first = section["points"][0]
     if not (first["size_ratio"] == 1.0 or first["x_small"] in (0.0, 1.0)):
@@ -237,18 +241,23 @@ def _check_accuracy(config: Mapping[str, Any]) -> None:
     names = [m["name"] for m in section["methods"]]
     simulation = config["simulation"]
     base = {"law": simulation["law"], **simulation["protocol_settings"]}
+    knobs = sorted(simulation["protocol_settings"])
     for k, method in enumerate(section["methods"]):
         key = f"accuracy.methods.{k}"
         if names.count(method["name"]) > 1:
             raise ConfigError(f"config key '{key}.name': {method['name']!r} is used twice")
-        if method["knob"] not in ProtocolSettings.__dataclass_fields__:
+        if method["knob"] not in knobs:
             raise ConfigError(f"config key '{key}.knob': {method['knob']!r} is not a protocol "
-                              f"setting (one of {sorted(ProtocolSettings.__dataclass_fields__)})")
+                              f"setting (one of {knobs})")
+        unknown = sorted(set(method["settings"]) - set(knobs))
+        if unknown:
+            raise ConfigError(f"config key '{key}.settings': {unknown[0]!r} is not a protocol "
+                              f"setting (one of {knobs})")
         for level in method["levels"]:
             try:
-                ProtocolSettings.from_mapping({**base, **method["settings"],
-                                               "protocol": method["protocol"],
-                                               method["knob"]: level})
+                check_protocol_settings({**base, **method["settings"],
+                                         "protocol": method["protocol"],
+                                         method["knob"]: level})
             except (TypeError, ValueError) as exc:
                 raise ConfigError(f"config key '{key}.levels': {level!r}: {exc}") from None
     strategy = section["strategy"]

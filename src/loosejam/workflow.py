@@ -95,7 +95,8 @@ def run_jam_job(
     """One packing, written atomically to ``path``: the CLI's ``jam`` and the jam rule.
 
     ``simulation``: the validated config's ``simulation`` section (``validate_config``;
-    this function does not validate again), from which ProtocolSettings is built, once.
+    this function does not validate again), from which the protocol's settings record
+    is built, once.
     Progress lines go to sys.stderr; when done, ``summary_line`` (point, seed, status,
     phi_J, CPU seconds, force evaluations) is printed to each stream of ``summary``
     (default: sys.stdout, which Snakemake shows on the terminal).
@@ -105,9 +106,9 @@ def run_jam_job(
     (the archive key, ``loosejam.archive``). ``diameters`` (N,): sizes of any
     distribution (``jamming.diameters_for``) instead of the binary (R_r, X_s).
     """
-    from .jamming import ProtocolSettings, jam_dataset, jam_packing, summary_line
+    from .jamming import jam_dataset, jam_packing, settings_for, summary_line
 
-    settings = ProtocolSettings.from_mapping(settings_values(simulation))
+    settings = settings_for(settings_values(simulation))
     result = jam_packing(size_ratio, x_small, seed, simulation["n_particles"], settings,
                          diameters=diameters)
     ds = jam_dataset(result, save_positions=save_positions)

@@ -48,10 +48,10 @@ def run_polydisperse_job(
     import numpy as np
 
     from .io import provenance_attrs, write_dataset
-    from .jamming import ProtocolSettings, jam_dataset, jam_packing
+    from .jamming import jam_dataset, jam_packing, settings_for
     from .jamming.packing import diameters_for
 
-    settings = ProtocolSettings.from_mapping(
+    settings = settings_for(
         {"protocol": simulation["protocol"], "law": simulation["law"],
          **simulation["protocol_settings"]}
     )

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from loosejam.jamming import ProtocolSettings, jam_packing
+from loosejam.jamming import jam_packing
 from loosejam.jamming.accuracy import accuracy_runs, method_settings
+from loosejam.jamming.protocols import DEFAULTS
 
 BISECT = {"name": "bisect", "protocol": "bisect", "knob": "bisect_tol",
           "levels": [4e-3, 1e-3]}
@@ -29,7 +30,7 @@ def test_bisection_levels_equal_separate_bisections_bit_for_bit():
 
 def test_extrapolate_level_equal_to_the_default_reproduces_the_pipeline_job():
     method = {"name": "x", "protocol": "extrapolate", "knob": "pressure_floor",
-              "levels": [1e-4, ProtocolSettings().pressure_floor]}
+              "levels": [1e-4, DEFAULTS["pressure_floor"]]}
     runs = accuracy_runs(method, {}, 32, 0.9, 0.1, 5, progress=None)
     job = jam_packing(0.9, 0.1, 5, 32, progress=None)
     assert runs.phi_j.values[1] == job.outcome.phi_j
@@ -40,7 +41,11 @@ def test_extrapolate_level_equal_to_the_default_reproduces_the_pipeline_job():
 
 
 def test_method_settings_reject_unknown_knob_and_bad_levels():
-    with pytest.raises(ValueError, match="unknown knob"):
+    with pytest.raises(ValueError, match="nope: unknown protocol setting"):
         method_settings({"name": "m", "protocol": "bisect", "knob": "nope", "levels": [1, 2]}, {})
+    # a knob the protocol never reads would give identical levels
+    with pytest.raises(ValueError, match="'bisect' does not read the knob 'pressure_floor'"):
+        method_settings({"name": "m", "protocol": "bisect", "knob": "pressure_floor",
+                         "levels": [1e-5, 1e-6]}, {})
     with pytest.raises(ValueError, match="must decrease"):
         accuracy_runs(dict(BISECT, levels=[1e-3, 4e-3]), {}, 16, 1.0, 0.0, 1, progress=None)

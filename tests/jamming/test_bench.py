@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from loosejam.bench import jam as bench
-from loosejam.jamming.protocols import ProtocolSettings
+from loosejam.jamming.protocols import DEFAULTS
 
 
 def _table(capsys, jobs):
@@ -160,9 +160,9 @@ def test_counting_only_real_contacts_stops_the_paper_rule_no_earlier(capsys):
 def test_cache_key_holds_the_effective_settings():
     # a default spelt out is the same entry; a changed default would be a new one
     assert bench.settings_key({}) == bench.settings_key(
-        {"force_tol": ProtocolSettings().force_tol})
-    assert bench.settings_key({})["force_tol"] == ProtocolSettings().force_tol
+        {"force_tol": DEFAULTS["force_tol"]})
+    assert bench.settings_key({})["force_tol"] == DEFAULTS["force_tol"]
     # the damped compression's knobs key only its own entries
     assert not any(k.startswith("md_") for k in bench.settings_key({}))
     md = bench.settings_key({"protocol": "paper_md_z6"})
-    assert md["md_relax_max_steps"] == ProtocolSettings().md_relax_max_steps
+    assert md["md_relax_max_steps"] == DEFAULTS["md_relax_max_steps"]

@@ -7,21 +7,21 @@ import numpy as np
 import pytest
 
 from loosejam.bench import md as bench
-from loosejam.jamming import dynamic
 from loosejam.jamming.packing import composition, initial_state, set_phi
-from loosejam.jamming.protocols import Driver, ProtocolSettings
+from loosejam.jamming.protocols import Driver, settings_for
+from loosejam.jamming.protocols.paper_md import md_outcomes
 
 #: a compression that jams quickly at N = 128 (the dynamics tests' FAST settings)
 FAST = {"max_force_evaluations": 3_000_000, "md_probe_every": 4}
 
 
 def _trace(seed=1):
-    settings = ProtocolSettings(protocol="paper_md_z6", md_strain_rate=1e-4, **FAST)
+    settings = settings_for({"protocol": "paper_md_z6", "md_strain_rate": 1e-4, **FAST})
     state = initial_state(composition(128, 1.0, 0.0), seed, settings.phi_start)
     set_phi(state, settings.phi_start)
     driver = Driver(settings)
     driver.minimise(state, decide=True)
-    dynamic.md_outcomes(driver, state)
+    md_outcomes(driver, state)
     return driver.md_trace, settings
 
 

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from loosejam.dem import Scene, State, evaluate, random_state
-from loosejam.jamming import ProtocolSettings, dynamic, jam_packing, run_protocol
+from loosejam.jamming import dynamic, jam_packing, run_protocol, settings_for
 from loosejam.jamming.packing import composition, initial_state
 from loosejam.jamming.protocols import Driver
+from loosejam.jamming.protocols.paper_md import md_outcomes
 
 FAST = {"max_force_evaluations": 3_000_000, "md_strain_rate": 1e-4, "md_probe_every": 4}
 
@@ -59,11 +60,11 @@ def test_damped_relaxation_unjams_a_dilute_overlapping_state():
 
 @pytest.fixture(scope="module")
 def compression():
-    settings = ProtocolSettings(protocol="paper_md_z6", **FAST)
+    settings = settings_for({"protocol": "paper_md_z6", **FAST})
     state = initial_state(composition(128, 1.0, 0.0), 3, settings.phi_start)
     driver = Driver(settings, progress=None)
     driver.minimise(state, decide=True)
-    outcomes = dynamic.md_outcomes(driver, state)
+    outcomes = md_outcomes(driver, state)
     return driver, outcomes
 
 
@@ -99,20 +100,20 @@ def test_naive_count_reaches_six_below_the_relaxed_one(compression):
 
 
 def test_paper_z6_follows_both_counts_and_the_threshold_count_is_later():
-    result = jam_packing(1.0, 0.0, 7, 64, ProtocolSettings(protocol="paper_z6", **FAST),
+    result = jam_packing(1.0, 0.0, 7, 64, settings_for({"protocol": "paper_z6", **FAST}),
                          progress=None)
     rows = np.array(result.outcome.trace)
     assert result.outcome.status == "ok"
     assert np.all(rows[:, 2] <= rows[:, 1])  # h > h_min counts a subset of the overlaps
     assert rows[-1, 1] >= 6.0 and rows[-1, 2] >= 6.0
-    above = jam_packing(1.0, 0.0, 7, 64, ProtocolSettings(
-        protocol="paper_z6", paper_z6_count="above_h_min", **FAST), progress=None)
+    above = jam_packing(1.0, 0.0, 7, 64, settings_for(
+        {"protocol": "paper_z6", "paper_z6_count": "above_h_min", **FAST}), progress=None)
     assert above.outcome.phi_j >= result.outcome.phi_j
 
 
 def test_md_protocol_runs_through_run_protocol():
     state = initial_state(composition(64, 0.9, 0.1), 2, 0.55)
-    outcome, driver = run_protocol(ProtocolSettings(protocol="paper_md_knee", **FAST), state,
+    outcome, driver = run_protocol(settings_for({"protocol": "paper_md_knee", **FAST}), state,
                                    progress=None)
     assert outcome.status == "ok" and 0.6 < outcome.phi_j < 0.7
     assert isinstance(outcome.state, State) and driver.force_evaluations > 0

@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from loosejam.jamming import ProtocolSettings, jam_dataset, jam_packing
+from loosejam.jamming import jam_dataset, jam_packing, settings_for
 from loosejam.jamming.packing import (
     MAX_DMAX_OVER_MEAN,
     check_sizes,
@@ -114,7 +114,7 @@ def test_initial_state_takes_the_sizes_and_keeps_the_seeds_positions():
 def test_jam_packing_with_a_distribution_stores_its_realised_sizes():
     n = 128
     d = diameters_for(n, 1, "lognormal", 0.15)
-    settings = ProtocolSettings(pressure_floor=1e-5)
+    settings = settings_for({"pressure_floor": 1e-5})
     result = jam_packing(1.0, 0.0, 2, n, settings, progress=None, diameters=d)
     ds = jam_dataset(result, save_positions=True)
     assert ds.status.item() == 0 and 0.55 < ds.phi_j.item() < 0.75

@@ -10,21 +10,25 @@ import xarray as xr
 from loosejam.analysis import fcc
 from loosejam.dem import State, evaluate
 from loosejam.jamming import (
-    ProtocolSettings,
     composition,
     initial_state,
     jam_dataset,
     jam_packing,
     protocols,
     run_protocol,
+    settings_for,
 )
+from loosejam.jamming.packing import set_phi
+from loosejam.jamming.protocols import DEFAULTS, extrapolate
+from loosejam.jamming.protocols import driver as driver_module
+from loosejam.jamming.protocols.paper_z6 import z_all_particles
 
 FAST = {"max_force_evaluations": 3_000_000}
 PHI_FCC = np.pi / np.sqrt(18.0)
 
 
 def _jam(rr, xs, seed, n, **settings):
-    return jam_packing(rr, xs, seed, n, ProtocolSettings(**{**FAST, **settings}), progress=None)
+    return jam_packing(rr, xs, seed, n, settings_for({**FAST, **settings}), progress=None)
 
 
 def test_rounding_of_small_sphere_number_is_half_up():
@@ -48,7 +52,7 @@ def test_bad_composition_raises_naming_the_value(args, match):
 
 def test_unknown_protocol_raises_before_any_work():
     with pytest.raises(ValueError, match="protocol='anneal'"):
-        ProtocolSettings(protocol="anneal")
+        settings_for({"protocol": "anneal"})
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +83,7 @@ def test_final_state_is_isostatic_and_disordered(mono_small):
     assert obs.isostatic_excess >= 0
     assert obs.z_backbone >= 6 - 4 / obs.n_backbone - 1e-12
     assert abs(obs.z_backbone - 6) < 0.35  # N' ~ 60: 6 - 4/N' plus O(sqrt(p^(2/3)))
-    assert mono_small.outcome.final.pressure <= 1.1 * ProtocolSettings().pressure_floor
+    assert mono_small.outcome.final.pressure <= 1.1 * DEFAULTS["pressure_floor"]
 
 
 def test_one_small_sphere_runs_as_a_binary_packing():
@@ -111,10 +115,9 @@ def test_packing_jammed_from_the_start(protocol):
 def test_fcc_lattice_jams_at_close_packing_with_twelve_contacts():
     positions, box = fcc(3, nn_distance=1.0)
     state = State(positions, np.ones(len(positions)), box)
-    settings = ProtocolSettings(phi_start=0.7445, quench_phi=0.7445, **FAST)
+    settings = settings_for({"phi_start": 0.7445, "quench_phi": 0.7445, **FAST})
     outcome, _ = run_protocol(settings, state, progress=None)
     assert abs(outcome.phi_j - PHI_FCC) < 1e-5
-    from loosejam.jamming.protocols import z_all_particles
     assert abs(z_all_particles(outcome.state) - 12.0) < 1e-12
 
 
@@ -198,11 +201,11 @@ def test_each_decide_chunk_takes_its_time_step_from_the_contact_forces(monkeypat
     # (the start's dt); every further one must use the mean contact force of the
     # chunk before it, or a packing that jams from an unjammed start keeps a dt
     # ~30x too small near p ~ 1e-6 (the paper rule's hour-long stall at N = 5000).
-    settings = ProtocolSettings(max_steps=300, max_force_evaluations=10**6)
+    settings = settings_for({"max_steps": 300, "max_force_evaluations": 10**6})
     driver = protocols.Driver(settings, progress=None)
     state = initial_state(composition(64, 1.0, 0.0), 3, 0.70)
     hints, results = [], []
-    scene_for, minimise_chunk = driver._scene_for, protocols.minimise
+    scene_for, minimise_chunk = driver._scene_for, driver_module.minimise
 
     def spy_scene(force_hint):
         hints.append(force_hint)
@@ -213,7 +216,7 @@ def test_each_decide_chunk_takes_its_time_step_from_the_contact_forces(monkeypat
         return results[-1]
 
     monkeypatch.setattr(driver, "_scene_for", spy_scene)
-    monkeypatch.setattr(protocols, "minimise", spy_minimise)
+    monkeypatch.setattr(driver_module, "minimise", spy_minimise)
     final = driver.minimise(state, decide=True)
     assert final.converged and len(results) >= 3
     assert hints[0] is None
@@ -230,11 +233,11 @@ def test_rung_ladder_ends_on_the_floor_and_fits_the_window_rungs(coarse):
     # each target lies below the pressure it starts from, the last is the floor, the
     # window (lowest fit_decades) holds steps_per_decade * fit_decades + 1 rungs, and
     # coarse rungs above it are spaced 10^(1/coarse) (straight to the top when < 1).
-    s = ProtocolSettings(rungs=True, coarse_steps_per_decade=coarse)
+    s = settings_for({"rungs": True, "coarse_steps_per_decade": coarse})
     floor, top = s.pressure_floor, s.pressure_floor * 10.0**s.fit_decades
     p, visited = 2.2e-3, []
     while p > floor * 10 ** (0.5 / s.steps_per_decade):
-        target = protocols._rung_target(s, p)
+        target = extrapolate._rung_target(s, p)
         assert target < p
         visited.append(target)
         p = target
@@ -252,7 +255,7 @@ def test_rung_ladder_ends_on_the_floor_and_fits_the_window_rungs(coarse):
     # a narrower fit window follows the same ladder (the precision notch only fits less)
     narrow, p = [], 2.2e-3
     while p > floor * 10 ** (0.5 / s.steps_per_decade):
-        p = protocols._rung_target(s.with_(fit_decades=0.5), p)
+        p = extrapolate._rung_target(s.with_(fit_decades=0.5), p)
         narrow.append(p)
     assert narrow == visited
     # the floor two rungs lower (the precision notch floor/4.6, window widened to keep the
@@ -261,12 +264,12 @@ def test_rung_ladder_ends_on_the_floor_and_fits_the_window_rungs(coarse):
     lower = s.with_(pressure_floor=floor * 10 ** (-2 / 3), fit_decades=s.fit_decades + 2 / 3)
     deeper, p = [], 2.2e-3
     while p > lower.pressure_floor * 10 ** (0.5 / s.steps_per_decade):
-        p = protocols._rung_target(lower, p)
+        p = extrapolate._rung_target(lower, p)
         deeper.append(p)
     assert deeper[:len(visited)] == visited and len(deeper) == len(visited) + 2
     # a landing a few per cent above a rung is that rung: no tiny extra step to it
-    assert protocols._rung_target(s, 1.05 * expected[1]) == pytest.approx(expected[2])
-    assert protocols._rung_target(s, 1.05 * floor * 10 ** (1 / 3)) == pytest.approx(floor)
+    assert extrapolate._rung_target(s, 1.05 * expected[1]) == pytest.approx(expected[2])
+    assert extrapolate._rung_target(s, 1.05 * floor * 10 ** (1 / 3)) == pytest.approx(floor)
 
 
 def test_capped_minimisations_are_counted_and_reported(monkeypatch):
@@ -298,14 +301,14 @@ def test_fit_agrees_with_a_bisection_on_its_own_branch(seed):
     # unjammed (E/N < energy_tol). Measured at N = 64 (seeds 1, 2): the branch unjams
     # between 2e-5 and 5e-6 below the fit (the fit of p^(2/3) over the lowest decade
     # is that close to the branch's own bisection).
-    settings = ProtocolSettings(**FAST)
+    settings = settings_for(FAST)
     state = initial_state(composition(64, 1.0, 0.0), seed, settings.phi_start)
     outcome, _ = run_protocol(settings, state, progress=None)
     assert outcome.status == "ok" and outcome.capped_minimisations == 0
     assert 0 < outcome.state.phi - outcome.phi_j < 1e-3
     for offset, jammed in ((2e-5, True), (-5e-5, False)):
         trial = outcome.state.copy()
-        protocols.set_phi(trial, outcome.phi_j + offset)
+        set_phi(trial, outcome.phi_j + offset)
         driver = protocols.Driver(settings, progress=None)
         assert driver.jammed(driver.minimise(trial, decide=True)) is jammed, offset
 
@@ -337,7 +340,7 @@ def test_each_minimisation_takes_the_tolerance_of_its_stage(monkeypatch):
     # a carry step aims above the top fine rung, a window step at or below it (each
     # lands within a factor 2 of its target)
     assert min(carry) > top / 2 and max(window) < 2 * top
-    fitted = protocols.fit_points(s, np.array(result.outcome.trace))[:, 1]
+    fitted = extrapolate.fit_points(s, np.array(result.outcome.trace))[:, 1]
     assert set(fitted) <= set(window)
 
 
@@ -345,7 +348,7 @@ def test_handoff_runs_fire_then_lbfgs_and_keeps_the_books():
     # A jammed state: FIRE stops at the handoff tolerance, L-BFGS takes it to the
     # tolerance (brute-force forces), and the Driver counts both minimisations and all
     # their force evaluations. An unjammed state is not polished.
-    settings = ProtocolSettings(max_force_evaluations=10**6)
+    settings = settings_for({"max_force_evaluations": 10**6})
     driver = protocols.Driver(settings, progress=None)
     state = initial_state(composition(128, 1.0, 0.0), 3, 0.70)
     result = driver.minimise(state, force_tol=1e-6, handoff_tol=1e-2)

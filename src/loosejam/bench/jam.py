@@ -27,7 +27,7 @@ Options: ``--n``, ``--seeds`` (comma list), ``--points`` ("mono" and/or "Rr:Xs")
 ``--jobs`` (compare: packings in parallel processes; same table as serial),
 ``--bisect-tol`` (compare: the bisection's tolerance), ``--cache DIR`` (compare:
 resumable; finished packings are stored in DIR and not rerun), ``--set KEY=VALUE``
-(cost, physics, evals: a ``ProtocolSettings`` field other than the default's, as for
+(cost, physics, evals: a protocol setting other than the default's, as for
 ``loosejam jam``).
 All CPU times are of one thread (``time.process_time``). Results go to stdout, the
 packings' progress lines (at most one per packing every 2 s) to stderr.
@@ -50,7 +50,7 @@ import numpy as np
 from ..archive import engine_digest
 from ..config import parse_overrides
 from ..jamming.job import jam_packing
-from ..jamming.protocols import ProtocolSettings, settings_read
+from ..jamming.protocols import DEFAULTS, settings_for
 from . import plain_text
 
 NOTCHES = {
@@ -59,22 +59,22 @@ NOTCHES = {
     # rungs are anchored at the floor, so the window is widened by the same 2/3 decade
     # to keep the ladder (and the path) of the default down to its floor
     "floor/4.6": {
-        "pressure_floor": ProtocolSettings().pressure_floor
-        * 10.0 ** (-2.0 / ProtocolSettings().steps_per_decade),
-        "fit_decades": ProtocolSettings().fit_decades
-        + 2.0 / ProtocolSettings().steps_per_decade,
+        "pressure_floor": DEFAULTS["pressure_floor"]
+        * 10.0 ** (-2.0 / DEFAULTS["steps_per_decade"]),
+        "fit_decades": DEFAULTS["fit_decades"]
+        + 2.0 / DEFAULTS["steps_per_decade"],
     },
     "fit_half_decade": {"fit_decades": 0.5},
     # every tolerance of a measured point (window_force_tol, 0 = force_tol); those of
     # the quench and of the steps above the fine rungs (quench_force_tol,
     # carry_force_tol) define the branch that is measured, like quench_phi
     "force_tol/10": {
-        "force_tol": ProtocolSettings().force_tol / 10,
-        "window_force_tol": (ProtocolSettings().window_force_tol
-                             or ProtocolSettings().force_tol) / 10,
+        "force_tol": DEFAULTS["force_tol"] / 10,
+        "window_force_tol": (DEFAULTS["window_force_tol"]
+                             or DEFAULTS["force_tol"]) / 10,
     },
-    "max_steps*2": {"max_steps": ProtocolSettings().max_steps * 2},
-    "steps_per_decade+1": {"steps_per_decade": ProtocolSettings().steps_per_decade + 1},
+    "max_steps*2": {"max_steps": DEFAULTS["max_steps"] * 2},
+    "steps_per_decade+1": {"steps_per_decade": DEFAULTS["steps_per_decade"] + 1},
 }
 PROTOCOL_VARIANTS = {
     "bisect": {"protocol": "bisect"},
@@ -131,7 +131,7 @@ def _line(point, seed, values, result) -> str:
 
 def _jam(point, seed, n, values):
     # progress (phase, phi, p, evaluations; one line per 2 s) on stderr, data on stdout
-    return jam_packing(point[0], point[1], seed, n, ProtocolSettings(**values),
+    return jam_packing(point[0], point[1], seed, n, settings_for(values),
                        progress=sys.stderr)
 
 
@@ -144,7 +144,7 @@ def _run(point, seed, n, values):
 def settings_key(values: dict) -> dict:
     """The settings a cache entry is keyed by: every field the protocol reads, defaults
     filled in, so that a changed default is a new key (the overrides alone are not)."""
-    return json.loads(json.dumps(settings_read(ProtocolSettings(**values))))
+    return json.loads(json.dumps(settings_for(values).fields_read()))
 
 
 def cached_json(cache, record: dict, compute) -> dict:
@@ -212,7 +212,7 @@ def compare(points, seeds, n, protocols=DEFAULT_COMPARE, jobs=1,
     that many processes (the most expensive protocols first); each packing is the same
     computation as in a serial run and its CPU seconds are its own process's, so the
     table does not depend on ``jobs``. Packing lines come in completion order.
-    ``bisect_tol`` overrides the bisection's tolerance (default ``ProtocolSettings``'s);
+    ``bisect_tol`` overrides the bisection's tolerance (default: the schema's);
     its trials do not depend on it, so a looser one is the prefix of a tighter run.
     ``cache``: a folder that makes the comparison resumable; each finished packing is
     stored there (one JSON file, keyed by start, settings and the engine digest)
@@ -279,7 +279,7 @@ def _print_deltas(samples, points, seeds, n, protocols, reference) -> None:
 
 def cost(points, seeds, n, settings=None) -> None:
     """Median CPU seconds and force evaluations of the default protocol (or of the
-    default with ``settings``, a dict of ``ProtocolSettings`` fields, overridden)."""
+    default with ``settings``, a dict of protocol settings, overridden)."""
     results = [_run(p, s, n, settings or {}) for p in points for s in seeds]
     print(f"median_force_evaluations={statistics.median(r.force_evaluations for r in results):.4g}")
     print(f"median_cpu_seconds={statistics.median(r.cpu_seconds for r in results):.1f}")
@@ -348,9 +348,9 @@ def main(argv: list[str] | None = None) -> None:
                         help="compare: folder of finished packings (resumable runs)")
     parser.add_argument("--bisect-tol", type=float, default=None,
                         help="compare: the bisection's tolerance on phi "
-                        f"(default {ProtocolSettings().bisect_tol:g})")
+                        f"(default {DEFAULTS['bisect_tol']:g})")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="cost, physics, evals: override a ProtocolSettings field "
+                        help="cost, physics, evals: override a protocol setting "
                         "(repeatable)")
     args = parser.parse_args(argv)
     n_default, seeds_default = DEFAULT_RUN.get(args.study, (1000, "1,2,3,4,5,6,7,8"))
@@ -381,7 +381,7 @@ def main(argv: list[str] | None = None) -> None:
         parser.error(f"--set applies to cost, physics and evals, not {args.study}")
     try:
         settings = parse_overrides(args.set)
-        ProtocolSettings(**settings)  # a bad field or value fails before any work
+        settings_for(settings)  # a bad field or value fails before any work
     except (TypeError, ValueError) as err:
         parser.error(f"--set: {err}")
     STUDIES[args.study](points, seeds, args.n, settings)

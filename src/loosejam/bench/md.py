@@ -25,7 +25,7 @@ Options: ``--n`` (default 1000), ``--seeds`` (default 1,2,3), ``--points`` ("mon
 and/or "Rr:Xs", default mono,0.9:0.1), ``--rates`` (1/t0, default 1e-4,3e-5,1e-5),
 ``--jobs`` (compressions in parallel processes), ``--cache DIR`` (resumable: finished
 compressions are stored there as JSON and not rerun), ``--set KEY=VALUE`` (another
-ProtocolSettings field for every compression, e.g. ``md_relax_max_steps=40000``),
+protocol setting for every compression, e.g. ``md_relax_max_steps=40000``),
 ``--naive`` (the naive count only, no probes: ``naive_z6``, ``naive_knee`` and the
 moving state's pressure ``p_naive_z6``, the unconverged settings; cheap, ~1e4 steps at
 rate 1e-4; ``rate_change_slowest`` is then of the naive stops).
@@ -45,9 +45,10 @@ import numpy as np
 
 from ..archive import engine_digest
 from ..config import parse_overrides
-from ..jamming.dynamic import compress, crossing_phi, knee_phi, md_outcomes, overlaps
+from ..jamming.dynamic import compress, crossing_phi, knee_phi, overlaps
 from ..jamming.packing import composition, initial_state, set_phi
-from ..jamming.protocols import Driver, ProtocolSettings
+from ..jamming.protocols import Driver, settings_for
+from ..jamming.protocols.paper_md import md_outcomes
 from . import plain_text
 from .jam import _points, _sd, cached_json, settings_key
 
@@ -79,11 +80,10 @@ def compression_record(point, seed: int, n: int, rate: float, values: dict) -> d
     """Run one damped compression and return the numbers of one ``md`` line (a dict).
 
     Start: the protocol's own (random start at ``phi_start`` minimised, as
-    :func:`loosejam.jamming.dynamic.jam_md_packings`). A stop that is not reached is NaN.
+    :func:`loosejam.jamming.job.jam_md_packings`). A stop that is not reached is NaN.
     Raises ValueError for bad settings.
     """
-    settings = ProtocolSettings(**{**values, "protocol": "paper_md_z6",
-                                   "md_strain_rate": rate})
+    settings = settings_for({**values, "protocol": "paper_md_z6", "md_strain_rate": rate})
     start = time.process_time()
     state = initial_state(composition(n, point[0], point[1]), seed, settings.phi_start)
     set_phi(state, settings.phi_start)
@@ -117,17 +117,13 @@ def naive_record(point, seed: int, n: int, rate: float, values: dict) -> dict:
     settings: Z = every pair with any overlap in the moving state); the same start as
     :func:`compression_record`. Also the moving state's pressure at the naive Z = 6
     sample. Raises ValueError for bad settings."""
-    s = ProtocolSettings(**{**values, "protocol": "paper_md_z6", "md_strain_rate": rate})
+    s = settings_for({**values, "protocol": "paper_md_z6", "md_strain_rate": rate})
     start = time.process_time()
     state = initial_state(composition(n, point[0], point[1]), seed, s.phi_start)
     set_phi(state, s.phi_start)
     driver = Driver(s, f" Rr={point[0]} Xs={point[1]} seed={seed} rate={rate:g}", sys.stderr)
     driver.minimise(state, decide=True)
-    trace = compress(state, law=s.law, skin=s.skin, rate=rate, dt=s.md_dt, gamma=s.md_gamma,
-                     chunk_strain=s.md_chunk_strain, sample_dphi=s.md_sample_dphi,
-                     z_target=s.paper_z_target, knee_fraction=s.md_knee_fraction,
-                     phi_max=s.md_phi_max, max_force_evaluations=s.max_force_evaluations,
-                     naive_only=True)
+    trace = compress(state, s, naive_only=True)
     z6 = trace.z6("naive")
     at = next((smp for smp in trace.samples if smp.phi >= z6), None) if math.isfinite(z6) \
         else None
@@ -254,7 +250,7 @@ def main(argv: list[str] | None = None) -> None:
         parser.error("--n must be >= 2, --jobs >= 1 and every rate a finite number > 0")
     try:
         values = parse_overrides(args.set)
-        ProtocolSettings(**values)  # a bad field or value fails before any work
+        settings_for({**values, "protocol": "paper_md_z6"})  # a bad value fails before any work
     except (TypeError, ValueError) as err:
         parser.error(f"--set: {err}")
     print(f"study=md n={args.n} seeds={seeds} rates={rates}", file=sys.stderr)

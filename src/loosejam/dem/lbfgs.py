@@ -2,10 +2,8 @@
 
 Why a second minimiser: FIRE removes the large rearrangement after a decompression
 step quickly, but near the jamming point its last decades of force tolerance are a
-slow creep along soft modes: at N = 5000, p ~ 1e-6, from a relative force of 1e-3 to
-1e-4 FIRE took 28094 and 49686 force evaluations where this kernel took ~8e3-2e4 from
-the same states (docs/jamming.md, "Internal precision"). L-BFGS learns the soft
-curvature from its last ``memory`` steps.
+slow creep along soft modes, which L-BFGS learns from its last ``memory`` steps (the
+measured evaluations: docs/jamming.md, "Internal precision").
 
 Algorithm: Nocedal & Wright, *Numerical Optimization*, 2nd ed., Alg. 7.4 (two-loop
 recursion) and 7.5, with H0 = (s.y / y.y) I from the newest pair, and a backtracking
@@ -263,9 +261,8 @@ def polish(
     Tolerances as in :func:`loosejam.dem.fire.minimise` (force relative to the mean
     contact force unless ``relative_force_tol`` is False; energy per particle in eps).
     ``memory``: the pairs (s, y) kept; each iteration reads them twice, so its cost
-    beside the force pass grows as 4 ``memory`` vector passes (5: a decompression at
-    N = 5000 took 79109 evaluations and 35 CPU s, 10: 102762 and 55 s, 3: 183826).
-    The result's reason is "force", "energy",
+    beside the force pass grows as 4 ``memory`` vector passes (the measured choice of
+    5: docs/dem.md, "L-BFGS memory"). The result's reason is "force", "energy",
     "max_steps" or "line_search" (no acceptable step: round-off at a tolerance below
     what float64 resolves). Raises ValueError (naming the argument) for max_steps < 0,
     negative tolerances, memory < 1, max_move <= 0 or a box side <= 2 max(d).

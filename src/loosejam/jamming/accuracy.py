@@ -31,25 +31,28 @@ import xarray as xr
 
 from ..status import STATUS_FLAGS
 from .packing import composition, initial_state
-from .protocols import STDERR, ProtocolSettings, run_protocol
+from .protocols import STDERR, DriverSettings, run_protocol, settings_for
 
 #: knobs whose levels come from one run watched along the way (see module docstring).
 PREFIX_KNOBS = {("bisect", "bisect_tol")}
 
 
-def method_settings(method: Mapping[str, Any], base: Mapping[str, Any]) -> ProtocolSettings:
-    """ProtocolSettings of ``method`` at its reference level, over ``base``.
+def method_settings(method: Mapping[str, Any], base: Mapping[str, Any]) -> DriverSettings:
+    """The settings record of ``method``'s protocol at its reference level, over ``base``.
 
-    ``base``: ProtocolSettings fields (the simulation's law and protocol_settings);
-    the method's own ``settings`` override them, then its protocol and knob.
-    Raises ValueError for an unknown knob or a level the settings reject.
+    ``base``: protocol settings (the simulation's law and protocol_settings); the
+    method's own ``settings`` override them, then its protocol and knob. Raises
+    ValueError for a knob its protocol does not read or a level the settings reject.
     """
     knob = method["knob"]
-    if knob not in ProtocolSettings.__dataclass_fields__:
-        raise ValueError(f"accuracy method {method['name']!r}: unknown knob {knob!r}")
     values = {**base, **dict(method.get("settings", {})), "protocol": method["protocol"],
               knob: method["levels"][-1]}
-    return ProtocolSettings.from_mapping(values)
+    settings = settings_for(values)
+    if knob not in settings.knobs():
+        raise ValueError(f"accuracy method {method['name']!r}: protocol "
+                         f"{method['protocol']!r} does not read the knob {knob!r} (it reads "
+                         f"{sorted(settings.knobs())})")
+    return settings
 
 
 def _record(value: dict[str, np.ndarray], index: int,
@@ -75,9 +78,9 @@ def accuracy_runs(
     """
     settings = method_settings(method, base)
     # Untimed first: loading (or compiling) the numba kernels would otherwise be
-    # charged to the first level (~1 s, more than a whole N = 64 run).
+    # charged to the first level, and can cost more than a whole small run.
     warm = composition(16, 0.8, 0.5)
-    run_protocol(ProtocolSettings(law=settings.law), initial_state(warm, 0, 0.55), "", None)
+    run_protocol(settings_for({"law": settings.law}), initial_state(warm, 0, 0.55), "", None)
     levels = [float(v) for v in method["levels"]]
     knob = method["knob"]
     comp = composition(n_particles, size_ratio, x_small)

@@ -11,10 +11,11 @@ L_z(t) = L_z(0) exp(-rate t), applied affinely in chunks of at most ``md_chunk_s
 What a contact is decides the answer. In the moving state every pair with any overlap
 is a *naive* contact; a compressed fluid carries its viscous stress through such
 rate-made overlaps, so the naive Z is ~4.5 from the first percent of strain and
-reaches 6 below jamming at every rate (the issue's prototype: phi = 0.616-0.625, not
-converging). The *converged* count used for the stopping values is that of a relaxed
+reaches 6 below jamming at every rate (docs/jamming.md, "The unconverged settings").
+The *converged* count used for the stopping values is that of a relaxed
 probe: at a sample (every ``md_sample_dphi`` of phi) a copy of the moving state is
-relaxed at fixed box (FIRE, :func:`fire_relaxer`, at most ``md_relax_max_steps``
+relaxed at fixed box (FIRE, :func:`loosejam.jamming.protocols.paper_md.fire_relaxer`,
+at most ``md_relax_max_steps``
 iterations, force tolerance ``md_relax_force_tol``; :func:`relax` is the same with
 damped dynamics, too slow near phi_J because the last Hertz overlaps decay only as a
 power of time) and its contacts are the pairs with h = 1 - r/sigma_ij > ``md_h_min``
@@ -29,7 +30,7 @@ skipped samples are probed too, and every later one.
 Z over *all* particles (the paper's Z_c, rattlers included) is sampled at each probe.
 Two stopping values come from one compression:
 
-* ``paper_md_z6``: the first crossing of Z_relaxed = ``z_target`` (6), interpolated
+* ``paper_md_z6``: the first crossing of Z_relaxed = ``paper_z_target`` (6), interpolated
   linearly in phi between the two samples around it.
 * ``paper_md_knee``: the knee of Z_relaxed(phi). With slopes s_k = (Z_{k+1} - Z_k) /
   (phi_{k+1} - phi_k) between consecutive samples, let k* be the interval of the
@@ -49,12 +50,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
 from ..dem import Scene, State, contacts, evaluate, run_dynamics
 
 __all__ = [
+    "CompressionSettings",
     "CompressionTrace",
     "Sample",
     "compress",
@@ -64,6 +67,31 @@ __all__ = [
     "overlaps",
     "relax",
 ]
+
+class CompressionSettings(Protocol):
+    """The knobs :func:`compress` reads, by name (the ``paper_md_*`` protocols' settings
+    record, :class:`loosejam.jamming.protocols.paper_md.PaperMDSettings`, has them; their
+    ranges and defaults are the config schema's). Units: rate 1/t0, dt t0, gamma m/t0,
+    skin d_l, energy eps."""
+
+    law: str
+    skin: float
+    energy_tol: float
+    max_force_evaluations: int
+    paper_z_target: float
+    md_strain_rate: float
+    md_dt: float
+    md_gamma: float
+    md_chunk_strain: float
+    md_sample_dphi: float
+    md_probe_z: float
+    md_probe_every: int
+    md_relax_force_tol: float
+    md_relax_max_steps: int
+    md_h_min: float
+    md_knee_fraction: float
+    md_phi_max: float
+
 
 #: knee fractions at which ``CompressionTrace.knee_sensitivity`` evaluates the detector.
 KNEE_FRACTIONS = (0.02, 0.05, 0.1, 0.2, 0.3)
@@ -144,36 +172,6 @@ def relax(state: State, scene: Scene, *, dt: float, energy_tol: float, force_tol
         if steps >= max_steps:
             break
     return Relaxation(state, res.pressure, res.potential_energy, steps, reason)
-
-
-def fire_relaxer(driver, max_steps: int):
-    """A probe relaxer that minimises with FIRE through ``driver`` (a
-    :class:`loosejam.jamming.protocols.Driver`, whose force_tol and energy_tol apply)
-    for at most ``max_steps`` iterations: "unjammed" when the energy per particle ends
-    below energy_tol, "balanced" when FIRE converged on forces, else "max_steps"; its
-    ``steps`` are the FIRE iterations (force evaluations), which the trace counts.
-    The cap keeps probes near phi_J affordable (critical slowing down: an unjammed state
-    within 1e-4 of phi_J needs 1e5-1e6 iterations to reach E/N < 1e-16); the contact
-    threshold h_min of :func:`compress` is what makes the count of a capped probe
-    meaningful. Raises BudgetExceeded
-    past the driver's budget.
-    """
-    settings = driver.settings.with_(max_steps=int(max_steps))
-
-    def run(state: State) -> Relaxation:
-        state.velocities = None
-        old, driver.settings = driver.settings, settings
-        try:
-            result = driver.minimise(state)
-        finally:
-            driver.settings = old
-        if not driver.jammed(result):
-            reason = "unjammed"
-        else:
-            reason = "balanced" if result.converged else "max_steps"
-        return Relaxation(state, result.pressure, result.energy, result.steps, reason)
-
-    return run
 
 
 @dataclass
@@ -279,49 +277,53 @@ def knee_phi(phi: np.ndarray, z: np.ndarray, fraction: float = 0.1) -> float:
     return float(phi[peak + 1 + int(later[0])])
 
 
-def compress(state: State, *, law: str = "hertz", skin: float = 0.3, rate: float = 1e-5,
-             dt: float = 0.2, gamma: float = 0.5, chunk_strain: float = 1e-4,
-             sample_dphi: float = 2.5e-4, probe_z: float = 5.0, probe_every: int = 8,
-             energy_tol: float = 1e-16, relax_force_tol: float = 1e-3,
-             relax_max_steps: int = 200_000, h_min: float | None = None,
-             z_target: float = 6.0, knee_fraction: float = 0.1, phi_max: float = 0.75,
-             extra_samples: int = 4, max_force_evaluations: int = 50_000_000,
-             relaxer=None, naive_only: bool = False, progress=None) -> CompressionTrace:
-    """Compress ``state`` (in place) uniaxially along z at constant strain ``rate``.
+def compress(state: State, settings: CompressionSettings, *, relaxer=None, progress=None,
+             extra_samples: int = 4, naive_only: bool = False) -> CompressionTrace:
+    """Compress ``state`` (in place) uniaxially along z at the strain rate ``md_strain_rate``.
 
-    Damped velocity Verlet (``dt`` in t0, viscous damping ``gamma`` in m/t0, the
-    scene's ``law``); L_z is multiplied by exp(-rate dt n) every n steps, n chosen so
-    that one affine step compresses by at most ``chunk_strain``. Every ``sample_dphi``
-    of phi the naive Z (any overlap) is taken. Probes (a relaxed copy, :func:`relax`,
-    counting pairs with h > ``h_min``, default :func:`contact_threshold` of
-    ``energy_tol``): once the naive Z has reached ``probe_z``, every ``probe_every``-th
-    sample is probed while the probes relax to unjammed states (their Z is ~0); at
-    the first probe that stays jammed, the stored samples since the previous probe are
-    probed too, and from then on every sample. So the relaxed Z(phi) is known at every
-    sample around and above jamming, where both stops lie, and coarsely below.
-    Stops ``extra_samples`` samples after both the Z = ``z_target`` crossing and the
-    knee of the relaxed curve are found, at ``phi_max``, or past
-    ``max_force_evaluations`` dynamics steps (then a stop may be NaN). ``progress``:
-    a text stream for one line per sample (None: silent). ``relaxer``: a callable
-    ``relaxer(state) -> Relaxation`` that relaxes a probe in place at fixed box; None
-    uses :func:`relax` (damped dynamics, whose last overlaps decay only as a power law
-    of time under Hertz: dh/dt ~ -h^(3/2)/gamma; :func:`fire_relaxer` is the fast one).
-    A probe counts as jammed when its Z reaches z_target / 2 (a jammed network has
-    Z ~ 6 less the rattlers; an unjammed probe, even one capped before E/N fell below
-    energy_tol, has almost no pairs above h_min). ``naive_only``: no probes at all; the
-    compression stops once the naive curve's two stops are found (the unconverged
-    settings of the issue).
-    Raises ValueError for non-positive rate, dt, chunk_strain or sample_dphi, or
-    probe_every < 1.
+    ``settings``: the damped compression's knobs (:class:`CompressionSettings`; the
+    ``paper_md_*`` protocols' record has them). Damped velocity Verlet (``md_dt`` in
+    t0, viscous damping ``md_gamma`` in m/t0, the contact ``law``, Verlet ``skin``);
+    L_z is multiplied by exp(-rate dt n) every n steps, n chosen so that one affine
+    step compresses by at most ``md_chunk_strain``. Every ``md_sample_dphi`` of phi the
+    naive Z (any overlap) is taken. Probes (a relaxed copy, counting pairs with h >
+    ``md_h_min``): once the naive Z has reached ``md_probe_z``, every
+    ``md_probe_every``-th sample is probed while the probes relax to unjammed states
+    (their Z is ~0); at the first probe that stays jammed, the stored samples since the
+    previous probe are probed too, and from then on every sample. So the relaxed Z(phi)
+    is known at every sample around and above jamming, where both stops lie, and
+    coarsely below. Stops ``extra_samples`` samples after both the Z =
+    ``paper_z_target`` crossing and the knee (``md_knee_fraction``) of the relaxed
+    curve are found, at ``md_phi_max``, or past ``max_force_evaluations`` dynamics
+    steps (then a stop may be NaN). ``progress``: a text stream for one line per sample
+    (None: silent). ``relaxer``: a callable ``relaxer(state) -> Relaxation`` that
+    relaxes a probe in place at fixed box; None uses :func:`relax` (damped dynamics to
+    ``energy_tol``, ``md_relax_force_tol``, at most ``md_relax_max_steps`` steps, whose
+    last overlaps decay only as a power law of time under Hertz: dh/dt ~
+    -h^(3/2)/gamma; the protocol's FIRE relaxer,
+    :func:`loosejam.jamming.protocols.paper_md.fire_relaxer`, is the fast one).
+    A probe counts as jammed when its Z reaches paper_z_target / 2 (a jammed network
+    has Z ~ 6 less the rattlers; an unjammed probe, even one capped before E/N fell
+    below energy_tol, has almost no pairs above h_min). ``naive_only``: no probes at
+    all; the compression stops once the naive curve's two stops are found (the
+    unconverged settings of the issue).
+    Raises ValueError for a non-positive rate, dt, chunk strain or sample spacing, or a
+    probe spacing below 1.
     """
-    for name, value in (("rate", rate), ("dt", dt), ("chunk_strain", chunk_strain),
-                        ("sample_dphi", sample_dphi)):
+    s = settings
+    law, skin, energy_tol = s.law, s.skin, s.energy_tol
+    rate, dt, gamma = s.md_strain_rate, s.md_dt, s.md_gamma
+    chunk_strain, sample_dphi = s.md_chunk_strain, s.md_sample_dphi
+    probe_z, probe_every, h_min = s.md_probe_z, s.md_probe_every, s.md_h_min
+    relax_force_tol, relax_max_steps = s.md_relax_force_tol, s.md_relax_max_steps
+    z_target, knee_fraction, phi_max = s.paper_z_target, s.md_knee_fraction, s.md_phi_max
+    max_force_evaluations = s.max_force_evaluations
+    for name, value in (("md_strain_rate", rate), ("md_dt", dt),
+                        ("md_chunk_strain", chunk_strain), ("md_sample_dphi", sample_dphi)):
         if not (math.isfinite(value) and value > 0.0):
             raise ValueError(f"{name}={value!r}: must be a finite number > 0")
     if int(probe_every) != probe_every or probe_every < 1:
-        raise ValueError(f"probe_every={probe_every!r}: must be an integer >= 1")
-    if h_min is None:
-        h_min = contact_threshold(energy_tol, law)
+        raise ValueError(f"md_probe_every={probe_every!r}: must be an integer >= 1")
     scene = Scene.from_config({"law": law, "skin": skin,
                                "effects": [{"name": "viscous_damping", "gamma": gamma}]})
     n_chunk = max(10, round(chunk_strain / (rate * dt)))
@@ -391,110 +393,3 @@ def compress(state: State, *, law: str = "hertz", skin: float = 0.3, rate: float
         run_dynamics(state, scene, n_steps=n_chunk, dt=dt)
         trace.force_evaluations += n_chunk
     return trace
-
-
-def _final(state: State, law: str, steps: int, force_evaluations: int):
-    from ..dem import MinimiseResult
-
-    ev = evaluate(state.positions, state.diameters, state.box, law)
-    return MinimiseResult(
-        energy=ev.energy, energy_per_particle=ev.energy / state.n, pressure=ev.pressure,
-        stress=ev.stress,
-        max_force=float(np.max(np.linalg.norm(ev.forces, axis=1))) if state.n else 0.0,
-        mean_contact_force=ev.mean_contact_force, n_contacts=ev.n_contacts, steps=steps,
-        force_evaluations=force_evaluations, n_rebuilds=0, converged=True, reason="relaxed",
-    )
-
-
-def compress_with(settings, state: State, progress=None, relaxer=None) -> CompressionTrace:
-    """:func:`compress` with the ``md_*`` fields of a ``ProtocolSettings``.
-
-    The force-evaluation budget is ``settings.max_force_evaluations``. Raises as
-    :func:`compress`.
-    """
-    s = settings
-    return compress(
-        state, law=s.law, skin=s.skin, rate=s.md_strain_rate, dt=s.md_dt, gamma=s.md_gamma,
-        chunk_strain=s.md_chunk_strain, sample_dphi=s.md_sample_dphi, probe_z=s.md_probe_z,
-        probe_every=s.md_probe_every, energy_tol=s.energy_tol,
-        relax_force_tol=s.md_relax_force_tol,
-        relax_max_steps=s.md_relax_max_steps, h_min=s.md_h_min, z_target=s.paper_z_target,
-        knee_fraction=s.md_knee_fraction, phi_max=s.md_phi_max,
-        max_force_evaluations=s.max_force_evaluations, relaxer=relaxer, progress=progress,
-    )
-
-
-def md_outcomes(driver, state: State) -> dict:
-    """Both damped-compression stops of one packing: {"paper_md_z6": Outcome,
-    "paper_md_knee": Outcome}, from ONE compression of the minimised start ``state``.
-
-    Each Outcome's state is the relaxed probe at the first sample at or above its stop
-    (its pressure and overlaps are the ones reported), phi_j_err half the sample
-    spacing, and ``trace`` the whole compression as (phi, Z naive, Z relaxed) rows.
-    The dynamics steps are added to ``driver.force_evaluations``. A stop that was not
-    reached has status "not converged" and NaN phi_J. ``driver.md_trace`` keeps the
-    CompressionTrace (for the knee's sensitivity and the naive stops).
-    """
-    from .protocols import Driver, Outcome
-
-    s = driver.settings
-    probes = Driver(s.with_(force_tol=s.md_relax_force_tol), progress=None)
-    trace = compress_with(s, state, driver._progress,
-                          relaxer=fire_relaxer(probes, s.md_relax_max_steps))
-    driver.force_evaluations += trace.force_evaluations  # probe iterations included
-    driver.minimisations += probes.minimisations
-    driver.md_trace = trace
-    rows = [(smp.phi, smp.z_naive, smp.z_relaxed) for smp in trace.samples]
-    outcomes = {}
-    for name, phi in (("paper_md_z6", trace.z6()), ("paper_md_knee", trace.knee())):
-        if not math.isfinite(phi):
-            outcomes[name] = Outcome(math.nan, math.nan, state, None, "not converged",
-                                     f"{name}: stop not reached by phi={state.phi:.5f}",
-                                     trace=rows)
-            continue
-        k = trace.sample_at(phi)
-        probe = trace.probes[k]
-        smp = trace.samples[k]
-        outcomes[name] = Outcome(
-            phi, 0.5 * s.md_sample_dphi, probe,
-            _final(probe, s.law, smp.relax_steps, trace.force_evaluations),
-            reason="" if smp.relax_reason != "max_steps" else "probe hit md_relax_max_steps",
-            trace=rows,
-        )
-    return outcomes
-
-
-def jam_md_packings(size_ratio: float, x_small: float, seed: int, n_particles: int,
-                    settings=None, progress=None) -> dict:
-    """Both damped-compression packings of (R_r, X_s, seed) from ONE compression.
-
-    Returns {"paper_md_z6": JamResult, "paper_md_knee": JamResult} (see
-    :func:`loosejam.jamming.jam_packing`); the two share the compression, so their
-    cpu_seconds and force_evaluations are the same (the cost of both). ``settings``'
-    protocol is ignored (set to each label). Raises ValueError for bad input.
-    """
-    import time
-
-    from .job import JamResult, _observables
-    from .packing import composition, initial_state
-    from .protocols import Driver, ProtocolSettings
-
-    settings = ProtocolSettings() if settings is None else settings
-    settings = settings.with_(protocol="paper_md_z6")
-    comp = composition(n_particles, size_ratio, x_small)
-    state = initial_state(comp, seed, settings.phi_start)
-    start = time.process_time()
-    label = f" Rr={size_ratio} Xs={x_small} seed={seed}"
-    driver = Driver(settings, label, progress)
-    from .packing import set_phi
-
-    set_phi(state, settings.phi_start)
-    driver.minimise(state, decide=True)
-    outcomes = md_outcomes(driver, state)
-    cpu = time.process_time() - start
-    return {
-        name: JamResult(comp, int(seed), settings.with_(protocol=name), out,
-                        _observables(out.state), driver.force_evaluations, cpu,
-                        driver.minimisations)
-        for name, out in outcomes.items()
-    }

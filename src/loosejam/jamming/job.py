@@ -23,8 +23,9 @@ from ..analysis import PackingObservables, packing_observables, species_from_dia
 from ..dem import State
 from ..status import STATUS_FLAGS, status_attrs
 from ..theory.distributions import size_statistics
-from .packing import Composition, check_sizes, composition, initial_state
-from .protocols import STDERR, Outcome, ProtocolSettings, run_protocol, settings_read
+from .packing import Composition, check_sizes, composition, initial_state, set_phi
+from .protocols import STDERR, Driver, DriverSettings, Outcome, run_protocol, settings_for
+from .protocols.paper_md import PaperMDSettings, md_outcomes
 
 
 @dataclass
@@ -33,7 +34,7 @@ class JamResult:
 
     comp: Composition
     seed: int
-    settings: ProtocolSettings
+    settings: DriverSettings
     outcome: Outcome
     observables: PackingObservables | None
     force_evaluations: int
@@ -56,11 +57,13 @@ def _observables(state: State) -> PackingObservables:
 
 def jam_packing(
     size_ratio: float, x_small: float, seed: int, n_particles: int,
-    settings: ProtocolSettings | None = None, progress=STDERR,
+    settings: DriverSettings | None = None, progress=STDERR,
     diameters: np.ndarray | None = None,
 ) -> JamResult:
     """Generate the packing of (R_r, X_s, seed) and locate phi_J with ``settings``.
 
+    ``settings``: the protocol's settings record (``loosejam.jamming.settings_for``;
+    None: the default protocol with the schema's defaults).
     ``diameters`` (N,), e.g. from ``packing.diameters_for`` (any size distribution),
     replaces the two sizes of (R_r, X_s), which then only label the packing.
     ``progress``: stream of the protocol's progress lines (at most one per 2 s;
@@ -69,7 +72,7 @@ def jam_packing(
     Raises ValueError for bad input (before any work); a packing that does not
     converge within its budget comes back with status "not converged" instead.
     """
-    settings = ProtocolSettings() if settings is None else settings
+    settings = settings_for({}) if settings is None else settings
     comp = composition(n_particles, size_ratio, x_small)
     if diameters is not None:
         diameters = check_sizes(diameters)
@@ -129,9 +132,41 @@ def jam_dataset(result: JamResult, save_positions: bool = False) -> xr.Dataset:
     ds.attrs.update({
         "protocol": s.protocol, "law": s.law, "n_particles": result.comp.n_particles,
         "n_large": result.comp.n_large, "minimisations": result.minimisations,
-        "settings_json": json.dumps(settings_read(s), sort_keys=True, default=str),
+        "settings_json": json.dumps(s.fields_read(), sort_keys=True, default=str),
     })
     return ds
+
+
+def jam_md_packings(size_ratio: float, x_small: float, seed: int, n_particles: int,
+                    settings: PaperMDSettings | None = None, progress=None) -> dict:
+    """Both damped-compression packings of (R_r, X_s, seed) from ONE compression.
+
+    Returns {"paper_md_z6": JamResult, "paper_md_knee": JamResult} (see
+    :func:`jam_packing`); the two share the compression, so their cpu_seconds and
+    force_evaluations are the same (the cost of both). ``settings``: a PaperMDSettings
+    (None: the schema's defaults); its protocol is set to each label. Raises
+    ValueError for bad input or another protocol's settings.
+    """
+    settings = PaperMDSettings() if settings is None else settings
+    if not isinstance(settings, PaperMDSettings):
+        raise ValueError(f"settings: {type(settings).__name__} is not the damped "
+                         "compression's PaperMDSettings")
+    settings = settings.with_(protocol="paper_md_z6")
+    comp = composition(n_particles, size_ratio, x_small)
+    state = initial_state(comp, seed, settings.phi_start)
+    start = time.process_time()
+    label = f" Rr={size_ratio} Xs={x_small} seed={seed}"
+    driver = Driver(settings, label, progress)
+    set_phi(state, settings.phi_start)
+    driver.minimise(state, decide=True)
+    outcomes = md_outcomes(driver, state)
+    cpu = time.process_time() - start
+    return {
+        name: JamResult(comp, int(seed), settings.with_(protocol=name), out,
+                        _observables(out.state), driver.force_evaluations, cpu,
+                        driver.minimisations)
+        for name, out in outcomes.items()
+    }
 
 
 def summary_line(result: JamResult) -> str:

@@ -27,16 +27,13 @@ n_i = x_i N spheres rounded by largest remainders (ties to the first species).
 
 Supported size spread: d_max <= ``MAX_DMAX_OVER_MEAN`` = 3.5 mean diameters. The
 cell list's cells are max(d) + skin wide, so the candidates a list build scans grow
-like (d_max + skin)^3 per particle: at N = 5000 near phi = 0.64, 78 for mono, 1081
-for log-normal delta = 0.3 (d_max = 2.85), 2111 for delta = 0.4 (d_max = 3.89, 4
-cells a side, close to all pairs). The per-step force loop runs over the Verlet
-list, which does not grow (5.74, 5.25, 4.90 pairs per particle), and builds are
-rare (31, 18, 16 in 3000 FIRE steps), so a minimisation step costs the same at
-delta = 0.3 as at 0 within the noise of a shared machine. Small spheres cost nothing
-extra, so d_min has no bound. Log-normal sizes pass up to delta = 0.35 at N = 5000
-(0.3 at N = 20000), Gamma up to 0.4, uniform and the power law up to 0.5. The box
-must also exceed twice d_max up to phi = 0.74 (minimum image). Beyond either,
-``check_sizes`` raises ValueError before any work.
+like (d_max + skin)^3 per particle, while the per-step force loop runs over the Verlet
+list, which does not grow (the measured costs: docs/jamming.md, "Measurements behind
+the code's choices"). Small spheres cost nothing extra, so d_min has no bound.
+Log-normal sizes pass up to delta = 0.35 at N = 5000 (0.3 at N = 20000), Gamma up to
+0.4, uniform and the power law up to 0.5. The box must also exceed twice d_max up to
+phi = 0.74 (minimum image). Beyond either, ``check_sizes`` raises ValueError before
+any work.
 
 Units: lengths in d_l = 1 (binary) or the mean diameter (distributions); small
 diameter R_r.
