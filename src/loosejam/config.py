@@ -249,10 +249,10 @@ def _check_accuracy(config: Mapping[str, Any]) -> None:
         if method["knob"] not in knobs:
             raise ConfigError(f"config key '{key}.knob': {method['knob']!r} is not a protocol "
                               f"setting (one of {knobs})")
-        unknown = sorted(set(method["settings"]) - set(knobs))
+        unknown = sorted(set(method["settings"]) - {*knobs, "law"})
         if unknown:
             raise ConfigError(f"config key '{key}.settings': {unknown[0]!r} is not a protocol "
-                              f"setting (one of {knobs})")
+                              f"setting (one of law, {', '.join(knobs)})")
         for level in method["levels"]:
             try:
                 check_protocol_settings({**base, **method["settings"],

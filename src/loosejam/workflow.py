@@ -266,7 +266,7 @@ def run_accuracy_job(method: Mapping[str, Any], base: Mapping[str, Any],
                      job: Mapping[str, Any], path: str | Path) -> Path:
     """One job of the accuracy study: every level of ``method`` from one start -> ``path``.
 
-    ``method``: one validated entry of accuracy.methods; ``base``: ProtocolSettings
+    ``method``: one validated entry of accuracy.methods; ``base``: protocol settings
     fields under it (the simulation's law and protocol_settings); ``job``: one entry of
     ``accuracy_jobs``. Only these reach the job, so editing the grid reruns nothing here.
     """

@@ -57,7 +57,7 @@ properties:
   simulation:
     description: >
       DEM jamming of every grid point and seed (loosejam.jamming). The protocol knobs
-      under 'protocol_settings' override loosejam.jamming.ProtocolSettings.
+      under 'protocol_settings' fill each protocol's settings record (loosejam.jamming.protocols).
     type: object
     additionalProperties: false
     default: {}
@@ -79,10 +79,11 @@ properties:
         default: extrapolate
       protocol_settings:
         description: >
-          Precision and preparation knobs of the protocol. This block is the one
-          definition of every field of loosejam.jamming.ProtocolSettings besides law
-          and protocol (above): its type, range and default (the dataclass reads its
-          defaults from here; a test keeps the two field by field in step).
+          Precision and preparation knobs of the protocols. This block is the one
+          definition of every knob of the protocols' settings records
+          (loosejam.jamming.protocols; each holds the knobs its protocol reads): its
+          type, range and default (the records read their defaults from here; a test
+          keeps the two field by field in step).
         type: object
         additionalProperties: false
         default: {}
@@ -296,7 +297,7 @@ properties:
           - {size_ratio: 0.9, x_small: 0.1}
       methods:
         description: >
-          Protocols with one precision knob each (a ProtocolSettings field) and its
+          Protocols with one precision knob each (a protocol_settings key it reads) and its
           levels, loosest first: the last level is the method's reference. 'settings'
           overrides other protocol settings for this method only. n_particles and
           seeds: the design of this method (bisection is too dear at large N).
@@ -311,11 +312,11 @@ properties:
                    description: "Label of the method (a file-name-safe word)"}
             protocol: {type: string, enum: [extrapolate, bisect, paper_z6, paper_md_z6,
                                                  paper_md_knee]}
-            knob: {type: string, description: "The ProtocolSettings field varied"}
+            knob: {type: string, description: "The protocol setting varied"}
             levels: {type: array, minItems: 2, items: {type: number},
                      description: "Values of the knob, loosest first; the last is the reference"}
             settings: {type: object, default: {},
-                       description: "Other ProtocolSettings fields for this method"}
+                       description: "Other protocol settings for this method"}
             n_particles: {type: array, minItems: 1, uniqueItems: true,
                           items: {type: integer, minimum: 2}}
             seeds: {type: array, minItems: 2, uniqueItems: true,
@@ -463,7 +464,7 @@ properties:
         default: [extrapolate, paper_z6, paper_md_z6, paper_md_knee]
       protocol_settings:
         description: >
-          ProtocolSettings fields for every protocol of the study, over the
+          Protocol settings for every protocol of the study, over the
           simulation's protocol_settings (e.g. md_strain_rate for a faster CI run).
         type: object
         default: {}

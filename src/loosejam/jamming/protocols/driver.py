@@ -79,7 +79,8 @@ class DriverSettings:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.type == "float" and isinstance(value, int) and not isinstance(value, bool):
+            if f.type in ("float", float) and isinstance(value, int) \
+                    and not isinstance(value, bool):
                 object.__setattr__(self, f.name, float(value))
         # the protocol is checked against the registry, not the schema's enum (which a
         # test keeps equal to the registry): a protocol being added is not there yet
@@ -299,7 +300,8 @@ class Driver:
         # Scale dt_start (and dt_max = 10 dt_start) with 1/sqrt(k) from the expected
         # mean contact force f ~ h^(3/2). Velocity Verlet is stable below dt ~
         # 2/omega_max ~ 0.54/sqrt(k) (about ten contacts of up to 1.4 k); dt_factor =
-        # 0.025 keeps dt_max at half of that (docs/jamming.md, "Internal precision").
+        # 0.025 keeps dt_max at half of that (docs/jamming.md, "Cost: where the work
+        # goes and the levers", measures other factors).
         s = self.settings
         if not s.adaptive_dt or "dt_start" in s.fire or force_hint is None or force_hint <= 0:
             return self.scene
