@@ -167,13 +167,13 @@ def warm_kernels(simulation=None) -> None:
     the damped compression; None: the defaults), so that the job's own CPU time
     (``cpu=``) counts no compilation.
     """
-    from .jamming import ProtocolSettings, jam_packing
+    from .jamming import jam_packing, settings_for
 
     if simulation is None:
-        settings = ProtocolSettings()
+        settings = settings_for({})
     else:
         protocol = simulation["protocol"]
-        settings = ProtocolSettings.from_mapping({
+        settings = settings_for({
             **simulation["protocol_settings"], "law": simulation["law"],
             "protocol": "paper_md_z6" if protocol == "paper_md" else protocol})
     jam_packing(0.8, 0.5, 0, 32, settings, progress=None)

@@ -32,11 +32,17 @@ from typing import Any
 import numpy as np
 
 from ..io import provenance_attrs, write_dataset
-from ..jamming import ProtocolSettings, jam_dataset, jam_packing, summary_line
+from ..jamming import (
+    DriverSettings,
+    jam_dataset,
+    jam_md_packings,
+    jam_packing,
+    protocol_knobs,
+    settings_for,
+    summary_line,
+)
 from ..jamming.accuracy import accuracy_runs
-from ..jamming.dynamic import jam_md_packings
 from ..jamming.packing import diameters_for
-from ..jamming.protocols import settings_read
 
 KINDS = ("packing", "paper_md", "polydisperse", "accuracy")
 #: output folders of the two packings of one damped compression, in output order.
@@ -79,20 +85,12 @@ def simulation_knobs(protocol: str, law: str, settings: Mapping[str, Any]) -> di
     for an unknown or invalid setting (naming it).
     """
     name = MD_OUTPUTS[0] if protocol == "paper_md" else protocol
-    resolved = ProtocolSettings.from_mapping({**settings, "protocol": name, "law": law})
-    default = ProtocolSettings()
-    knobs = {}
-    for key, value in settings_read(resolved).items():
-        if isinstance(getattr(default, key), float) and isinstance(value, int) \
-                and not isinstance(value, bool):
-            value = float(value)
-        knobs[key] = value
-    knobs.pop("protocol"), knobs.pop("law")
-    return {"protocol": protocol, "law": law, "protocol_settings": knobs}
+    return {"protocol": protocol, "law": law,
+            "protocol_settings": protocol_knobs(name, law, settings)}
 
 
-def _settings(simulation: Mapping[str, Any], protocol: str | None = None) -> ProtocolSettings:
-    return ProtocolSettings.from_mapping({
+def _settings(simulation: Mapping[str, Any], protocol: str | None = None) -> DriverSettings:
+    return settings_for({
         **simulation["protocol_settings"], "law": simulation["law"],
         "protocol": protocol or simulation["protocol"]})
 
