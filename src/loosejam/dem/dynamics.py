@@ -1,5 +1,9 @@
 """Damped dynamics: velocity Verlet with the scene's effects (e.g. viscous damping).
 
+A scene that rotates (friction) or whose masses are not 1 runs the rigid-body kernel
+of :mod:`loosejam.dem.rotation` instead (translation and rotation, per-contact state);
+the kernel below is the frictionless unit-mass one and takes none of that.
+
 Scheme: leapfrog form of velocity Verlet (Allen & Tildesley, 2nd ed., Sec. 3.2),
 m = 1: v <- v + dt F / 2 (first step only), then per step x <- x + dt v, forces,
 v <- v + dt F (the closing and the next opening half kick fused), and a final
@@ -16,17 +20,12 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from loosejam.dem.fire import prepare_cache
-from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, evaluate_sorted, forces_of
-from loosejam.dem.neighbours import (
-    Displacements,
-    displacements_since_build,
-    must_rebuild,
-    rebuild_list,
-    top_two,
-)
+from loosejam.dem.common import first_pass, prepare_cache
+from loosejam.dem.forces import NO_UPDATE, evaluate_sorted, forces_of
+from loosejam.dem.neighbours import Displacements, must_rebuild, rebuild_list, top_two
+from loosejam.dem.rotation import rigid_dynamics_kernel
 from loosejam.dem.scene import Scene
-from loosejam.dem.state import State
+from loosejam.dem.state import PairState, State
 
 __all__ = ["DynamicsResult", "dynamics_kernel", "run_dynamics"]
 
@@ -41,13 +40,8 @@ def dynamics_kernel(nl, v, f, law, effects, dt, n_steps, rebuild_first):
     """
     x, xref = nl.x, nl.xref
     n = x.shape[0]
-    n_rebuilds = 0
-    disp = displacements_since_build(nl)
-    if rebuild_first or must_rebuild(disp, nl.skin):
-        nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
-    f[:, :] = 0.0
-    buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
-    energy = forces_of(nl, v, f, law, effects, buf, NO_UPDATE).energy
+    nl, disp, n_rebuilds, buf, sums = first_pass(nl, v, f, law, effects, rebuild_first)
+    energy = sums.energy
     for step in range(n_steps):
         kick = 0.5 * dt if step == 0 else dt
         a1 = 0.0
@@ -87,8 +81,17 @@ def dynamics_kernel(nl, v, f, law, effects, dt, n_steps, rebuild_first):
 
 @dataclass(frozen=True)
 class DynamicsResult:
-    """Outcome of :func:`run_dynamics`: potential and kinetic energy (eps), pressure
-    and stress (contact virial, eps/d_l^3), steps and Verlet rebuilds."""
+    """Outcome of :func:`run_dynamics`.
+
+    potential_energy (contact law, eps), kinetic_energy (translational, eps),
+    rotational_kinetic_energy (sum I w^2 / 2, eps; 0 without rotation), pressure and
+    stress (virial of the full contact force, normal and tangential, eps/d_l^3,
+    positive in compression), steps, n_rebuilds (Verlet), n_contacts (pairs with
+    r < sigma_ij), sliding_fraction (contacts at the Coulomb limit / contacts; 0 without
+    friction or contacts), forces and torques (N, 3; contact forces and torques of the
+    final configuration, effects such as damping excluded, in eps/d_l and eps; torques
+    None unless the scene rotates): e.g. max_i |T_i| / d_i for a stability test.
+    """
 
     potential_energy: float
     kinetic_energy: float
@@ -96,14 +99,26 @@ class DynamicsResult:
     stress: np.ndarray
     steps: int
     n_rebuilds: int
+    rotational_kinetic_energy: float = 0.0
+    sliding_fraction: float = 0.0
+    n_contacts: int = 0
+    forces: np.ndarray | None = None
+    torques: np.ndarray | None = None
 
 
 def run_dynamics(state: State, scene: Scene, *, n_steps: int, dt: float) -> DynamicsResult:
     """Advance ``state`` by n_steps of velocity Verlet with the scene's effects.
 
-    Units: dt in t0. Creates ``state.velocities`` (zeros) if absent; positions and
-    velocities are updated in place. Damping is an effect of the scene, e.g.
-    ``Scene.from_config({"effects": [{"name": "viscous_damping", "gamma": 0.5}]})``.
+    Units: dt in t0. Creates ``state.velocities`` (zeros) if absent, and for a scene
+    that rotates (friction) ``state.angular_velocities``; positions, velocities,
+    angular velocities and the per-contact state (``state.pair_state``) are updated in
+    place. Damping is an effect of the scene, e.g.
+    ``Scene.from_config({"effects": [{"name": "viscous_damping", "gamma": 0.5}]})``;
+    friction ``{"name": "friction", "mu": 0.5}`` (:mod:`loosejam.dem.rotation`).
+    Between calls the box and diameters may change (``State.set_box``,
+    ``State.scale_diameters``): the contacts' springs are kept by particle ids.
+    Time step with friction: resolve the normal, tangential and rotational contact
+    frequencies (docs/dem.md, "Friction").
     Raises ValueError (naming the argument) for n_steps < 0, dt <= 0, or a box side
     <= 2 max(d).
     """
@@ -114,6 +129,8 @@ def run_dynamics(state: State, scene: Scene, *, n_steps: int, dt: float) -> Dyna
     cache, rebuild_first = prepare_cache(state, scene.skin)
     if state.velocities is None:
         state.velocities = np.zeros((state.n, 3))
+    if scene.rigid_body:
+        return _run_rigid(state, scene, cache, rebuild_first, int(n_steps), float(dt))
     v = np.ascontiguousarray(state.velocities[cache.perm])
     f = np.zeros((state.n, 3))
     law = scene.law_record()
@@ -131,4 +148,57 @@ def run_dynamics(state: State, scene: Scene, *, n_steps: int, dt: float) -> Dyna
         stress=ev.stress,
         steps=int(n_steps),
         n_rebuilds=int(n_rebuilds),
+        n_contacts=ev.n_contacts,
+        forces=ev.forces,
+    )
+
+
+def _run_rigid(state: State, scene: Scene, cache, rebuild_first: bool, n_steps: int,
+               dt: float) -> DynamicsResult:
+    perm = cache.perm
+    v = np.ascontiguousarray(state.velocities[perm])
+    if scene.rotates:
+        if state.angular_velocities is None:
+            state.angular_velocities = np.zeros((state.n, 3))
+        w = np.ascontiguousarray(state.angular_velocities[perm])
+    else:
+        w = np.zeros((state.n, 3))
+    size = scene.pair_state_size
+    carry = state.pair_state
+    if carry is None or carry.values.shape[1] != size:
+        carry = PairState(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, size)))
+    f = np.zeros((state.n, 3))
+    t = np.zeros((state.n, 3))
+    stress = np.zeros((3, 3))
+    law = scene.law_record()
+    nl, n_rebuilds, energy, ekin, erot, ncont, nslide, ci, cj, cv = rigid_dynamics_kernel(
+        cache.arrays(), v, w, f, t, law, scene.effect_records(), scene.mass == "density", dt,
+        n_steps, rebuild_first, carry.i, carry.j, np.ascontiguousarray(carry.values), stress)
+    cache.adopt(nl)
+    cache.store(state.positions)
+    perm = cache.perm  # the kernel's rebuilds re-sort in place
+    state.velocities[perm] = v
+    if scene.rotates:
+        state.angular_velocities[perm] = w
+    state.pair_state = PairState(ci, cj, cv) if size else None
+    state._neighbours = cache
+    stress /= state.volume
+    forces = np.empty_like(f)
+    forces[perm] = f
+    torques = None
+    if scene.rotates:
+        torques = np.empty_like(t)
+        torques[perm] = t
+    return DynamicsResult(
+        potential_energy=float(energy),
+        kinetic_energy=float(ekin),
+        pressure=float(np.trace(stress) / 3.0),
+        stress=stress,
+        steps=n_steps,
+        n_rebuilds=int(n_rebuilds),
+        rotational_kinetic_energy=float(erot),
+        sliding_fraction=float(nslide / ncont) if ncont else 0.0,
+        n_contacts=int(ncont),
+        forces=forces,
+        torques=torques,
     )

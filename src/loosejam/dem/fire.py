@@ -35,31 +35,32 @@ particle < energy_tol (default 1e-16: the packing is unjammed). m = 1.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import NamedTuple
-
 import numpy as np
 from numba import njit
 
-from loosejam.dem.forces import (
-    BUF_PAD,
-    NO_UPDATE,
-    PAIR_BLOCK,
-    Update,
-    evaluate_sorted,
-    forces_of,
-    update_range,
+from loosejam.dem.common import (
+    CONTINUE,
+    STOP_ENERGY,
+    STOP_FORCE,
+    STOP_MAX_STEPS,
+    STOP_REASONS,
+    STOP_UPHILL,
+    FireOutcome,
+    FireStop,
+    MinimiseResult,
+    check_minimiser_args,
+    first_pass,
+    minimise_result,
+    prepare_cache,
+    stop_code,
 )
-from loosejam.dem.neighbours import (
-    Displacements,
-    NeighbourCache,
-    displacements_since_build,
-    must_rebuild,
-    rebuild_list,
-)
+from loosejam.dem.forces import NO_UPDATE, Update, forces_of, update_range
+from loosejam.dem.neighbours import Displacements, must_rebuild, rebuild_list
 from loosejam.dem.scene import Scene
-from loosejam.dem.state import State, check_box_fits
+from loosejam.dem.state import State
 
+# The stop codes, records and helpers shared with the other kernels live in
+# loosejam.dem.common; they are re-exported here for callers of the FIRE module.
 __all__ = [
     "STOP_ENERGY",
     "STOP_FORCE",
@@ -74,45 +75,6 @@ __all__ = [
     "minimise_result",
     "prepare_cache",
 ]
-
-# Why the kernel stopped (module-level integers: numba folds them into the kernel).
-#: the step budget ``max_steps`` is spent (not converged).
-STOP_MAX_STEPS = 0
-#: max |F_i| fell below the force tolerance (converged, jammed or not).
-STOP_FORCE = 1
-#: the energy per particle fell below ``energy_tol`` (converged: unjammed).
-STOP_ENERGY = 2
-#: more than ``max_uphill`` consecutive steps with P = F.v <= 0 (not converged).
-STOP_UPHILL = 3
-#: stop code -> the name ``MinimiseResult.reason`` reports.
-STOP_REASONS = {STOP_MAX_STEPS: "max_steps", STOP_FORCE: "force", STOP_ENERGY: "energy",
-                STOP_UPHILL: "uphill"}
-
-
-class FireStop(NamedTuple):
-    """When :func:`fire_kernel` stops: after ``max_steps`` iterations, when max |F_i| <
-    ``force_tol`` (times the mean contact force if ``relative``), or when the energy
-    per particle < ``energy_tol`` (eps)."""
-
-    max_steps: int
-    force_tol: float
-    relative: bool
-    energy_tol: float
-
-
-class FireOutcome(NamedTuple):
-    """What :func:`fire_kernel` returns besides the list: iterations, force
-    evaluations, Verlet rebuilds, the stop code (``STOP_*``), and of the last force
-    pass the energy (eps), sum of contact force magnitudes, contacts and max |F_i|^2."""
-
-    steps: int
-    force_evaluations: int
-    n_rebuilds: int
-    reason: int
-    energy: float
-    fsum: float
-    ncont: int
-    fmax2: float
 
 
 @njit(cache=True)
@@ -135,14 +97,8 @@ def fire_kernel(nl, v, f, law, effects, fc, stop, rebuild_first):
     may be reallocated by a rebuild.
     """
     n = nl.x.shape[0]
-    n_rebuilds = 0
-    disp = displacements_since_build(nl)
-    if rebuild_first or must_rebuild(disp, nl.skin):
-        nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
     v[:, :] = 0.0
-    f[:, :] = 0.0
-    buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
-    sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
+    nl, disp, n_rebuilds, buf, sums = first_pass(nl, v, f, law, effects, rebuild_first)
     n_eval = 1
     dt = fc.dt_start
     alpha = fc.alpha_start
@@ -150,23 +106,13 @@ def fire_kernel(nl, v, f, law, effects, fc, stop, rebuild_first):
     n_neg = 0
     dt_prev = 0.0
     vmax = 0.0
-    reason = STOP_MAX_STEPS
     step = 0
     inv_n = 1.0 / n
     while True:
-        if sums.energy * inv_n < stop.energy_tol:
-            reason = STOP_ENERGY
+        reason = stop_code(stop, sums, step, inv_n)
+        if reason != CONTINUE:
             break
-        if stop.relative:
-            threshold = stop.force_tol * sums.fsum / sums.ncont if sums.ncont > 0 else 0.0
-        else:
-            threshold = stop.force_tol
         fmax = np.sqrt(sums.fmax2)
-        if fmax < threshold:
-            reason = STOP_FORCE
-            break
-        if step >= stop.max_steps:
-            break
         if sums.p_fv > 0.0:
             n_pos += 1
             n_neg = 0
@@ -227,50 +173,6 @@ def fire_kernel(nl, v, f, law, effects, fc, stop, rebuild_first):
                            sums.ncont, sums.fmax2)
 
 
-@dataclass(frozen=True)
-class MinimiseResult:
-    """Outcome of :func:`minimise`.
-
-    energy (eps), energy_per_particle, pressure and stress (3, 3) (eps/d_l^3, positive
-    in compression), max_force and mean_contact_force (eps/d_l), n_contacts, steps
-    (FIRE iterations), force_evaluations, n_rebuilds (Verlet), converged and reason
-    ("force", "energy", "max_steps" or "uphill").
-    """
-
-    energy: float
-    energy_per_particle: float
-    pressure: float
-    stress: np.ndarray
-    max_force: float
-    mean_contact_force: float
-    n_contacts: int
-    steps: int
-    force_evaluations: int
-    n_rebuilds: int
-    converged: bool
-    reason: str
-
-
-def prepare_cache(state: State, skin: float) -> tuple[NeighbourCache, bool]:
-    """The state's neighbour cache loaded with its current arrays, and whether to rebuild.
-
-    A cache is reused when N, skin and box are unchanged; the kernel then applies the
-    displacement-and-growth rule. Raises ValueError if a box side <= 2 max(d).
-    """
-    check_box_fits(state.box, float(np.max(state.diameters)))
-    cache = state._neighbours
-    if (
-        cache is None
-        or cache.x.shape[0] != state.n
-        or cache.skin != skin
-        or not np.array_equal(cache.box, state.box)
-    ):
-        cache = NeighbourCache.empty(state.positions, state.diameters, state.box, skin)
-        return cache, True
-    cache.load(state.positions, state.diameters)
-    return cache, False
-
-
 def minimise(
     state: State,
     scene: Scene | None = None,
@@ -288,47 +190,15 @@ def minimise(
     fraction starts from rest). The Verlet list is kept on the state and reused while
     valid. Dynamics-only effects of the scene (damping) are not applied.
     Raises ValueError (naming the argument) for max_steps < 0, negative tolerances,
-    or a box side <= 2 max(d).
+    a box side <= 2 max(d), or (naming ``effects``) a scene with friction, which has no
+    energy to minimise (frictional packings are made with damped dynamics).
     """
     scene = Scene() if scene is None else scene
-    if int(max_steps) != max_steps or max_steps < 0:
-        raise ValueError(f"max_steps must be an integer >= 0, got {max_steps}")
-    for name, val in (("force_tol", force_tol), ("energy_tol", energy_tol)):
-        if not np.isfinite(val) or val < 0.0:
-            raise ValueError(f"{name} must be finite and >= 0, got {val}")
+    stop = check_minimiser_args(scene, max_steps, force_tol, energy_tol, relative_force_tol)
     cache, rebuild_first = prepare_cache(state, scene.skin)
     law = scene.law_record()
     v = np.zeros((state.n, 3))
     f = np.zeros((state.n, 3))
-    stop = FireStop(int(max_steps), float(force_tol), bool(relative_force_tol),
-                    float(energy_tol))
     nl, out = fire_kernel(cache.arrays(), v, f, law, scene.effect_records(minimisation=True),
                           scene.fire.constants(), stop, rebuild_first)
     return minimise_result(state, cache, nl, out, law)
-
-
-def minimise_result(state: State, cache: NeighbourCache, nl, out: FireOutcome, law,
-                    reasons: dict[int, str] | None = None) -> MinimiseResult:
-    """Write a minimiser kernel's sorted positions back to ``state`` and evaluate them.
-
-    ``nl``, ``out``: what the kernel returned; ``reasons``: stop codes beyond
-    ``STOP_REASONS`` (another kernel's, never converged).
-    """
-    cache.adopt(nl)
-    cache.store(state.positions)
-    state._neighbours = cache
-    ev = evaluate_sorted(cache, law)
-    return MinimiseResult(
-        energy=ev.energy,
-        energy_per_particle=ev.energy / state.n,
-        pressure=ev.pressure,
-        stress=ev.stress,
-        max_force=float(np.sqrt(out.fmax2)),
-        mean_contact_force=float(out.fsum / out.ncont) if out.ncont else 0.0,
-        n_contacts=ev.n_contacts,
-        steps=int(out.steps),
-        force_evaluations=int(out.force_evaluations),
-        n_rebuilds=int(out.n_rebuilds),
-        converged=out.reason in (STOP_FORCE, STOP_ENERGY),
-        reason={**STOP_REASONS, **(reasons or {})}[out.reason],
-    )

@@ -28,7 +28,7 @@ from numba import types
 from numba.extending import overload
 
 __all__ = ["DEFAULT_LAW", "LAWS", "Harmonic", "Hertz", "make_law", "pair_energy_force",
-           "register_law"]
+           "pair_stiffness", "register_law"]
 
 #: The engine's contact law when none is named (the paper's). The config schema's
 #: simulation.law default is checked against it by a test.
@@ -53,25 +53,37 @@ def _hertz(law, h, inv_sigma):
     return 0.4 * law.eps * h * h32, law.eps * inv_sigma * h32
 
 
+def _hertz_stiffness(law, h, inv_sigma):
+    return 1.5 * law.eps * inv_sigma * inv_sigma * np.sqrt(h)
+
+
 def _harmonic(law, h, inv_sigma):
     return 0.5 * law.eps * h * h, law.eps * inv_sigma * h
 
 
+def _harmonic_stiffness(law, h, inv_sigma):
+    return law.eps * inv_sigma * inv_sigma
+
+
 LAWS: dict[str, type] = {}
 _IMPLS: dict[type, Callable] = {}
+_STIFFNESS: dict[type, Callable] = {}
 
 
-def register_law(name: str, cls: type, impl: Callable) -> None:
-    """Register a law: ``impl(law, h, inv_sigma) -> (energy, force magnitude)``.
+def register_law(name: str, cls: type, impl: Callable, stiffness: Callable | None = None) -> None:
+    """Register a law: ``impl(law, h, inv_sigma) -> (energy, force magnitude)`` and,
+    for tangential effects, ``stiffness(law, h, inv_sigma) -> dF_n/d(overlap)``.
 
-    ``impl`` is plain Python that numba compiles inline into each kernel using it.
+    Both are plain Python that numba compiles inline into each kernel using them.
     """
     LAWS[name] = cls
     _IMPLS[cls] = impl
+    if stiffness is not None:
+        _STIFFNESS[cls] = stiffness
 
 
-register_law(DEFAULT_LAW, Hertz, _hertz)
-register_law("harmonic", Harmonic, _harmonic)
+register_law(DEFAULT_LAW, Hertz, _hertz, _hertz_stiffness)
+register_law("harmonic", Harmonic, _harmonic, _harmonic_stiffness)
 
 
 def make_law(name: str, eps: float = 1.0):
@@ -99,4 +111,21 @@ def pair_energy_force(law, h, inv_sigma):
 def _ov_pair_energy_force(law, h, inv_sigma):
     if isinstance(law, types.BaseNamedTuple):
         return _IMPLS.get(law.instance_class)
+    return None
+
+
+def pair_stiffness(law, h, inv_sigma):
+    """Incremental normal stiffness dF_n/d(delta) at overlap h = delta / sigma (eps/d_l^2).
+
+    Hertz: (3/2) (eps / sigma^2) h^(1/2); harmonic: eps / sigma^2. The tangential spring
+    of friction is a multiple of it (:mod:`loosejam.dem.effects.friction`). Resolved
+    at compile time from the law's type like :func:`pair_energy_force`.
+    """
+    return _STIFFNESS[type(law)](law, h, inv_sigma)
+
+
+@overload(pair_stiffness)
+def _ov_pair_stiffness(law, h, inv_sigma):
+    if isinstance(law, types.BaseNamedTuple):
+        return _STIFFNESS.get(law.instance_class)
     return None

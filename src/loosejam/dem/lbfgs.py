@@ -26,7 +26,7 @@ Armijo, and is accepted when the directional derivative at the trial point is st
 not uphill beyond 0.9 |g.d| (the Wolfe curvature side); if neither holds after
 ``MAX_HALVINGS`` halvings the kernel stops with reason ``line_search``.
 
-Convergence: the same rule as FIRE (:mod:`loosejam.dem.fire`): max_i |F_i| <
+Convergence: the same rule as FIRE (:func:`loosejam.dem.common.stop_code`): max_i |F_i| <
 force_tol * <|F_ij|> (relative) or < force_tol; or energy per particle < energy_tol.
 Units: eps, d_l; m plays no role.
 """
@@ -36,24 +36,19 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from loosejam.dem.fire import (
-    STOP_ENERGY,
+from loosejam.dem.common import (
+    CONTINUE,
     STOP_FORCE,
-    STOP_MAX_STEPS,
     FireOutcome,
-    FireStop,
     MinimiseResult,
+    check_minimiser_args,
+    first_pass,
     minimise_result,
     prepare_cache,
+    stop_code,
 )
-from loosejam.dem.forces import BUF_PAD, NO_UPDATE, PAIR_BLOCK, forces_of
-from loosejam.dem.neighbours import (
-    displacements_since_build,
-    must_rebuild,
-    needs_rebuild,
-    rebuild_list,
-    top_two,
-)
+from loosejam.dem.forces import NO_UPDATE, forces_of
+from loosejam.dem.neighbours import needs_rebuild, rebuild_list, top_two
 from loosejam.dem.scene import Scene
 from loosejam.dem.state import State
 
@@ -159,19 +154,13 @@ def lbfgs_kernel(nl, v, f, law, effects, stop, memory, max_move, rebuild_first):
     :class:`~loosejam.dem.neighbours.VerletArrays`); see the module docstring.
 
     v, f: (N, 3) work arrays (v holds the search direction); ``stop``: a
-    :class:`~loosejam.dem.fire.FireStop`; ``memory``: pairs kept (>= 1); ``max_move``:
+    :class:`~loosejam.dem.common.FireStop`; ``memory``: pairs kept (>= 1); ``max_move``:
     the largest particle displacement of one trial step (d_l). Returns (nl,
-    :class:`~loosejam.dem.fire.FireOutcome`); steps counts accepted steps.
+    :class:`~loosejam.dem.common.FireOutcome`); steps counts accepted steps.
     """
     n = nl.x.shape[0]
-    n_rebuilds = 0
-    disp = displacements_since_build(nl)
-    if rebuild_first or must_rebuild(disp, nl.skin):
-        nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
+    nl, disp, n_rebuilds, buf, sums = first_pass(nl, v, f, law, effects, rebuild_first)
     growth = disp.growth  # the diameters do not change in a polish
-    buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
-    f[:, :] = 0.0
-    sums = forces_of(nl, v, f, law, effects, buf, NO_UPDATE)
     n_eval = 1
     s_mem = np.zeros((memory, n, 3))
     y_mem = np.zeros((memory, n, 3))
@@ -180,21 +169,11 @@ def lbfgs_kernel(nl, v, f, law, effects, stop, memory, max_move, rebuild_first):
     alpha_mem = np.zeros(memory)
     n_mem = 0
     newest = memory - 1
-    reason = STOP_MAX_STEPS
     step = 0
     inv_n = 1.0 / n
     while True:
-        if sums.energy * inv_n < stop.energy_tol:
-            reason = STOP_ENERGY
-            break
-        if stop.relative:
-            threshold = stop.force_tol * sums.fsum / sums.ncont if sums.ncont > 0 else 0.0
-        else:
-            threshold = stop.force_tol
-        if np.sqrt(sums.fmax2) < threshold:
-            reason = STOP_FORCE
-            break
-        if step >= stop.max_steps:
+        reason = stop_code(stop, sums, step, inv_n)
+        if reason != CONTINUE:
             break
         slope, vmax = _direction(f, s_mem, y_mem, rho, yy, n_mem, newest, v, alpha_mem)
         if not slope < 0.0:  # not downhill: forget the pairs, go down the force
@@ -268,14 +247,12 @@ def polish(
     The result's reason is "force", "energy",
     "max_steps" or "line_search" (no acceptable step: round-off at a tolerance below
     what float64 resolves). Raises ValueError (naming the argument) for max_steps < 0,
-    negative tolerances, memory < 1, max_move <= 0 or a box side <= 2 max(d).
+    negative tolerances, memory < 1, max_move <= 0, a box side <= 2 max(d), or (naming
+    ``effects``) a frictional scene.
     """
     scene = Scene() if scene is None else scene
-    if int(max_steps) != max_steps or max_steps < 0:
-        raise ValueError(f"max_steps must be an integer >= 0, got {max_steps}")
-    for name, val in (("force_tol", force_tol), ("energy_tol", energy_tol)):
-        if not np.isfinite(val) or val < 0.0:
-            raise ValueError(f"{name} must be finite and >= 0, got {val}")
+    stop = check_minimiser_args(scene, max_steps, force_tol, energy_tol, relative_force_tol,
+                                "polish")
     if int(memory) != memory or memory < 1:
         raise ValueError(f"memory must be an integer >= 1, got {memory}")
     if not (np.isfinite(max_move) and max_move > 0.0):
@@ -284,8 +261,6 @@ def polish(
     law = scene.law_record()
     v = np.zeros((state.n, 3))
     f = np.zeros((state.n, 3))
-    stop = FireStop(int(max_steps), float(force_tol), bool(relative_force_tol),
-                    float(energy_tol))
     nl, out = lbfgs_kernel(cache.arrays(), v, f, law, scene.effect_records(minimisation=True),
                            stop, int(memory), float(max_move), rebuild_first)
     return minimise_result(state, cache, nl, out, law,

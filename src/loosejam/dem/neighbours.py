@@ -29,6 +29,17 @@ rebuilt when this holds. This is tighter than the textbook 2 max|u| (Allen &
 Tildesley, 2nd ed., Sec. 5.3), which matters at large N where the largest
 displacement is an outlier. Any box change invalidates the list (the grid and the
 minimum image depend on it).
+
+Per-contact state (friction's springs; :mod:`loosejam.dem.effects`). A scene whose
+effects keep K doubles per contact has an (len(idx), K) array aligned with ``idx``.
+It is carried through a rebuild by particle ids: :func:`extract_pair_state` lists
+the pairs with non-zero state as (original i, original j, values) before the re-sort,
+:func:`insert_pair_state` finds each of them in the new list (row min, partner max
+of the new sorted indices; negated if the pair now runs the other way) after it.
+Pairs are found by minimum image, so a pair whose contact crosses the periodic
+boundary, or whose partner was wrapped into the box, keeps its state. A pair with
+state is in contact, so it is within the new list's cutoff and is always found.
+The same id-keyed form lives on the :class:`~loosejam.dem.State` between runs.
 """
 
 from __future__ import annotations
@@ -48,10 +59,13 @@ __all__ = [
     "build_list",
     "contacts",
     "displacements_since_build",
+    "extract_pair_state",
+    "insert_pair_state",
     "must_rebuild",
     "pair_rows",
     "pairs_within",
     "rebuild_list",
+    "rebuild_list_carrying",
 ]
 
 
@@ -358,6 +372,88 @@ def rebuild_list(nl, v, n_rebuilds):
     nl = VerletArrays(nl.x, nl.d, nl.xref, nl.dref, nl.perm, nl.start, idx, rows, nl.box,
                       nl.skin)
     return nl, Displacements(0.0, 0.0, 0.0), n_rebuilds + 1
+
+
+@njit(cache=True)
+def extract_pair_state(start, idx, perm, state):
+    """Pairs with non-zero state: (i, j) original ids (int64) and their rows of
+    ``state`` (M, K), in list order; the state is i's against j."""
+    n = start.shape[0] - 1
+    kk = state.shape[1]
+    count = 0
+    for k in range(start[n]):
+        for c in range(kk):
+            if state[k, c] != 0.0:
+                count += 1
+                break
+    ia = np.empty(count, dtype=np.int64)
+    ib = np.empty(count, dtype=np.int64)
+    vals = np.empty((count, kk))
+    q = 0
+    for i in range(n):
+        for k in range(start[i], start[i + 1]):
+            keep = False
+            for c in range(kk):
+                if state[k, c] != 0.0:
+                    keep = True
+            if keep:
+                ia[q] = perm[i]
+                ib[q] = perm[idx[k]]
+                for c in range(kk):
+                    vals[q, c] = state[k, c]
+                q += 1
+    return ia, ib, vals
+
+
+@njit(cache=True)
+def insert_pair_state(start, idx, perm, ia, ib, vals):
+    """A fresh (len(idx), K) state array for the list (start, idx, perm) holding the
+    id-keyed pairs (ia, ib, vals) of :func:`extract_pair_state` (zero elsewhere).
+
+    A pair stored the other way round (its i now the higher sorted index) is negated.
+    Pairs not in the list are dropped (they cannot be in contact)."""
+    n = start.shape[0] - 1
+    kk = vals.shape[1]
+    state = np.zeros((idx.shape[0], kk))
+    inv = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        inv[perm[k]] = k
+    for q in range(ia.shape[0]):
+        a = inv[ia[q]]
+        b = inv[ib[q]]
+        sign = 1.0
+        if a > b:
+            a, b = b, a
+            sign = -1.0
+        for k in range(start[a], start[a + 1]):
+            if np.int64(idx[k]) == b:
+                for c in range(kk):
+                    state[k, c] = sign * vals[q, c]
+                break
+    return state
+
+
+@njit(cache=True)
+def rebuild_list_carrying(nl, v, w, state, n_rebuilds):
+    """:func:`rebuild_list` that also carries the angular velocities ``w`` (N, 3, permuted
+    with the particles) and the per-contact ``state`` (remapped to the new list).
+
+    Returns (record, Displacements, n_rebuilds + 1, the new state array).
+    """
+    ia, ib, vals = extract_pair_state(nl.start, nl.idx, nl.perm, state)
+    old = nl.perm.copy()
+    nl, disp, n_rebuilds = rebuild_list(nl, v, n_rebuilds)
+    n = old.shape[0]
+    inv = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        inv[old[k]] = k
+    tmp = w.copy()
+    for k in range(n):
+        src = inv[nl.perm[k]]
+        w[k, 0] = tmp[src, 0]
+        w[k, 1] = tmp[src, 1]
+        w[k, 2] = tmp[src, 2]
+    return nl, disp, n_rebuilds, insert_pair_state(nl.start, nl.idx, nl.perm, ia, ib, vals)
 
 
 def estimate_capacity(n: int, box: np.ndarray, cutoff: float) -> int:

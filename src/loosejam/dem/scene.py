@@ -11,7 +11,9 @@ Config (all keys optional; units d_l, eps, t0 = sqrt(m d_l^2/eps))::
     law: hertz            # or harmonic
     eps: 1.0
     skin: 0.3             # Verlet skin, d_l (spec default)
-    effects: []           # e.g. [viscous_damping] or [{name: viscous_damping, gamma: 0.5}]
+    mass: unit            # unit (m = 1) or density (m = (d/d_l)^3); I = m d^2 / 10
+    effects: []           # e.g. [viscous_damping] or [{name: viscous_damping, gamma: 0.5}],
+                          # [{name: friction, mu: 0.5}]
     fire: {dt_start: 0.02, dt_max: 0.2, dt_min: 4e-4, n_delay: 20, f_inc: 1.1,
            f_dec: 0.5, alpha_start: 0.25, f_alpha: 0.99, max_uphill: 2000,
            initial_delay: true, max_displacement: 0.1}
@@ -28,7 +30,10 @@ import numpy as np
 from loosejam.dem.effects import EFFECTS, make_effect, spec_of
 from loosejam.dem.laws import DEFAULT_LAW, LAWS, make_law
 
-__all__ = ["FireParams", "Scene"]
+__all__ = ["MASSES", "FireParams", "Scene"]
+
+#: the ``mass`` key's values: m = 1 for every sphere, or m = (d / d_l)^3 (uniform density).
+MASSES = ("unit", "density")
 
 
 class FireConstants(NamedTuple):
@@ -119,10 +124,12 @@ def _effect_entry(entry: Any):
 
 @dataclass(frozen=True)
 class Scene:
-    """Contact law, skin, FIRE parameters and effects of one simulation.
+    """Contact law, skin, masses, FIRE parameters and effects of one simulation.
 
-    ``effects`` holds the effects' parameter records (NamedTuples), in order. Build it
-    with :meth:`from_config`. Raises ValueError naming the offending key.
+    ``effects`` holds the effects' parameter records (NamedTuples), in order; ``mass``
+    is "unit" (m = 1, the default) or "density" (m = d^3 in units of d_l), moments of
+    inertia I = m d^2 / 10 (solid spheres). Build it with :meth:`from_config`.
+    Raises ValueError naming the offending key.
     """
 
     law: str = DEFAULT_LAW
@@ -130,6 +137,7 @@ class Scene:
     skin: float = 0.3
     effects: tuple = ()
     fire: FireParams = field(default_factory=FireParams)
+    mass: str = "unit"
 
     def __post_init__(self) -> None:
         if self.law not in LAWS:
@@ -137,15 +145,17 @@ class Scene:
         make_law(self.law, self.eps)
         if not np.isfinite(self.skin) or self.skin <= 0.0:
             raise ValueError(f"skin must be finite and > 0, got {self.skin}")
+        if self.mass not in MASSES:
+            raise ValueError(f"mass must be one of {list(MASSES)}, got {self.mass!r}")
         names = [spec_of(e).name for e in self.effects]
         if len(set(names)) != len(names):
             raise ValueError(f"effects: each effect may be named once, got {names}")
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any] | None = None) -> Scene:
-        """Scene from a mapping with keys law, eps, skin, effects, fire (all optional)."""
+        """Scene from a mapping with keys law, eps, skin, mass, effects, fire (all optional)."""
         config = dict(config or {})
-        allowed = {"law", "eps", "skin", "effects", "fire"}
+        allowed = {"law", "eps", "skin", "mass", "effects", "fire"}
         extra = set(config) - allowed
         if extra:
             raise ValueError(f"scene: unknown keys {sorted(extra)}, allowed {sorted(allowed)}")
@@ -161,6 +171,7 @@ class Scene:
             skin=float(config.get("skin", cls.skin)),
             effects=effects,
             fire=FireParams(**fire_cfg),
+            mass=str(config.get("mass", cls.mass)),
         )
 
     @property
@@ -172,6 +183,21 @@ class Scene:
     def needs_velocities(self) -> bool:
         """Whether any named effect needs (persistent) particle velocities."""
         return any(spec_of(e).needs_velocities for e in self.effects)
+
+    @property
+    def rotates(self) -> bool:
+        """Whether the scene integrates rotation (an effect with torques: friction)."""
+        return any(spec_of(e).rotates for e in self.effects)
+
+    @property
+    def pair_state_size(self) -> int:
+        """Doubles of per-contact state the scene's effects keep (0: frictionless)."""
+        return sum(spec_of(e).pair_state for e in self.effects)
+
+    @property
+    def rigid_body(self) -> bool:
+        """Whether the dynamics needs the rigid-body kernel (rotation or masses != 1)."""
+        return self.rotates or self.mass != "unit" or self.pair_state_size > 0
 
     def law_record(self):
         """The typed law record passed to the kernels."""

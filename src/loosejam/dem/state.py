@@ -1,7 +1,13 @@
 """Particle state: positions, diameters, periodic box and (only if needed) velocities.
 
 Units: lengths in d_l (the large diameter), so the box sides and diameters are
-dimensionless numbers of order 1-100; mass m = 1 per particle (not stored).
+dimensionless numbers of order 1-100. Masses are not stored: the scene's ``mass`` key
+sets them from the diameters (``unit``: m = 1; ``density``: m = d^3), with the moment
+of inertia of a solid sphere I = m d^2 / 10.
+
+Only a scene that needs them fills ``velocities``, ``angular_velocities`` (a scene
+with friction) and ``pair_state`` (per-contact state of its effects, by particle ids:
+:class:`PairState`; it survives box and diameter changes, as a contact does).
 
 The box is orthorhombic with origin 0 and sides ``box = (L_x, L_y, L_z)``; a cube is
 given by a single float. Positions may lie anywhere: every kernel uses the minimum
@@ -15,11 +21,21 @@ provably valid (see :mod:`loosejam.dem.neighbours` for the rule).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["State", "as_box", "as_diameters", "as_positions", "random_state"]
+__all__ = ["PairState", "State", "as_box", "as_diameters", "as_positions", "random_state"]
+
+
+class PairState(NamedTuple):
+    """Per-contact state by particle ids: row q belongs to the pair (i[q], j[q]) and is
+    i's against j (e.g. friction's tangential spring, d_l); int64 (M,), int64 (M,),
+    float64 (M, K)."""
+
+    i: np.ndarray
+    j: np.ndarray
+    values: np.ndarray
 
 
 def as_box(box: Any) -> np.ndarray:
@@ -80,30 +96,41 @@ def check_box_fits(box: np.ndarray, max_diameter: float) -> None:
 
 @dataclass(eq=False)
 class State:
-    """Positions (N, 3), diameters (N,), box sides (3,) and optional velocities (N, 3).
+    """Positions (N, 3), diameters (N,), box sides (3,), optional velocities (N, 3),
+    angular velocities (N, 3) and per-contact state (:class:`PairState`).
 
-    Units: d_l for lengths, velocities in d_l / t0 with t0 = sqrt(m d_l^2 / eps).
-    ``velocities`` stays None unless a scene that needs them is run
-    (:func:`loosejam.dem.run_dynamics` creates them). Arrays are copied to float64.
-    Raises ValueError (naming the argument) for wrong shapes, non-positive diameters
-    or box sides.
+    Units: d_l for lengths, velocities in d_l / t0 with t0 = sqrt(m d_l^2 / eps),
+    angular velocities in 1 / t0. ``velocities`` stays None unless a scene that needs
+    them is run (:func:`loosejam.dem.run_dynamics` creates them), and so do
+    ``angular_velocities`` and ``pair_state`` (a scene with friction). Arrays are
+    copied to float64. Raises ValueError (naming the argument) for wrong shapes,
+    non-positive diameters or box sides.
     """
 
     positions: np.ndarray
     diameters: np.ndarray
     box: np.ndarray
     velocities: np.ndarray | None = None
+    angular_velocities: np.ndarray | None = None
+    pair_state: PairState | None = None
     _neighbours: Any = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.positions = as_positions(self.positions)
         self.diameters = as_diameters(self.diameters, self.positions.shape[0])
         self.box = as_box(self.box)
-        if self.velocities is not None:
-            v = np.array(self.velocities, dtype=np.float64, order="C", copy=True)
-            if v.shape != self.positions.shape:
-                raise ValueError(f"velocities must have shape {self.positions.shape}")
-            self.velocities = v
+        for name in ("velocities", "angular_velocities"):
+            value = getattr(self, name)
+            if value is not None:
+                v = np.array(value, dtype=np.float64, order="C", copy=True)
+                if v.shape != self.positions.shape:
+                    raise ValueError(f"{name} must have shape {self.positions.shape}")
+                setattr(self, name, v)
+        if self.pair_state is not None:
+            i, j, values = self.pair_state
+            self.pair_state = PairState(np.array(i, dtype=np.int64),
+                                        np.array(j, dtype=np.int64),
+                                        np.array(values, dtype=np.float64, ndmin=2))
 
     @property
     def n(self) -> int:
@@ -144,8 +171,9 @@ class State:
         self._neighbours = None
 
     def copy(self) -> State:
-        """Deep copy (without the neighbour cache)."""
-        return State(self.positions, self.diameters, self.box, self.velocities)
+        """Deep copy (without the neighbour cache; with the per-contact state)."""
+        return State(self.positions, self.diameters, self.box, self.velocities,
+                     self.angular_velocities, self.pair_state)
 
 
 def random_state(diameters: Any, phi: float, seed: int | np.random.Generator) -> State:

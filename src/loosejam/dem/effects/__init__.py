@@ -10,9 +10,18 @@ Abstraction. An *effect* is a module that defines
    * ``particle_force(eff, i, x, v, f)``: add a force to ``f[i]`` once the contact
      forces on particle i are complete (damping, gravity, walls);
    * ``pair_force(eff, i, j, dx, dy, dz, r, sigma, x, v) -> (fx, fy, fz)``: an extra
-     force on j from i (on i the opposite) for every pair in contact (r < sigma), with
-     (dx, dy, dz) = x_j - x_i (minimum image). Friction with tangential history goes
-     here, its history arrays living in the record;
+     central-or-not force on j from i (on i the opposite) for every pair in contact
+     (r < sigma), with (dx, dy, dz) = x_j - x_i (minimum image), no state;
+   * ``tangential_force(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance)
+     -> (ftx, fty, ftz, sliding)``: a force on i acting at the contact point of the
+     pair k (its opposite on j; the rigid-body kernel of :mod:`loosejam.dem.rotation`
+     turns it into torques on both), from the unit normal n (i to j), the slip
+     velocity u of i against j at the contact point, the normal force magnitude fn
+     and the law's incremental stiffness kn = dF_n/d(overlap). The effect's per-contact
+     state is ``s[k, c0:c0 + pair_state]``; it may update it only when ``advance``
+     (not in the opening pass of a run). ``sliding``: at a Coulomb-type limit;
+   * ``particle_torque(eff, i, w, t)``: add a torque to ``t[i]`` from the angular
+     velocity ``w[i]`` (rotational damping), in the rigid-body kernel only;
 
 4. one call ``register_effect(EffectSpec(...))``, and one import line in this file.
 
@@ -26,10 +35,19 @@ specialisation (visible in ``kernel.signatures``, e.g. ``Tuple(())`` vs.
 ``UniTuple(ViscousDamping(float64 x 1), 1)``) that contains exactly the named effects,
 and is cached on disk by numba (``cache=True``) like any other signature.
 
-Limits (honest): an effect that keeps per-contact history also needs remapping when
-the Verlet list is rebuilt; that hook does not exist yet and must be added once, in
-:mod:`loosejam.dem.neighbours`, by the first such effect. Effects add forces only;
-energies and pressures report the contact law alone.
+Per-contact state. An effect declares ``pair_state`` (doubles kept per contact) in its
+``EffectSpec``; the neighbour list keeps the scene's total, one row per listed pair,
+and carries it through every Verlet rebuild (spatial re-sort included) and between
+runs (stored on the state by particle ids, so that box and diameter changes keep it;
+:mod:`loosejam.dem.neighbours`). The state of a pair is taken as i's against j and
+antisymmetric under exchange (a relative displacement): when a rebuild lists the pair
+the other way round, its state is negated. The frictionless kernels never see any of
+it: a scene without such an effect runs the kernels of :mod:`loosejam.dem.dynamics`
+and :mod:`loosejam.dem.fire`, which take no per-contact arrays.
+
+Energies report the contact law alone (a tangential spring's energy is not included);
+with a tangential effect the pressure and stress are the virial of the full contact
+force (:mod:`loosejam.dem.rotation`).
 """
 
 from __future__ import annotations
@@ -46,15 +64,26 @@ __all__ = [
     "EffectSpec",
     "apply_pair_forces",
     "apply_particle_forces",
+    "apply_particle_torques",
+    "apply_tangential_forces",
     "has_pair_forces",
+    "has_tangential_forces",
     "make_effect",
+    "pair_state_size",
     "register_effect",
 ]
 
 
 @dataclass(frozen=True)
 class EffectSpec:
-    """Registration record of an effect (see the module docstring)."""
+    """Registration record of an effect (see the module docstring).
+
+    ``needs_velocities``: the effect reads v; ``dynamics_only``: left out of
+    minimisations (a minimum does not depend on it); ``conservative``: False for an
+    effect with no energy (friction, damping): a minimiser refuses a scene with one
+    that is not also ``dynamics_only``; ``rotates``: the scene needs angular
+    velocities and torques; ``pair_state``: doubles kept per contact (>= 0).
+    """
 
     name: str
     params_type: type
@@ -63,6 +92,11 @@ class EffectSpec:
     dynamics_only: bool = False
     particle_force: Callable | None = None
     pair_force: Callable | None = None
+    conservative: bool = True
+    rotates: bool = False
+    pair_state: int = 0
+    tangential_force: Callable | None = None
+    particle_torque: Callable | None = None
 
 
 EFFECTS: dict[str, EffectSpec] = {}
@@ -212,5 +246,144 @@ def _ov_apply_pair_forces(effects, i, j, dx, dy, dz, r, sigma, x, v):
     return impl
 
 
+def _particle_torque(eff, i, w, t):
+    hook = spec_of(eff).particle_torque
+    if hook is not None:
+        hook(eff, i, w, t)
+
+
+@overload(_particle_torque)
+def _ov_particle_torque(eff, i, w, t):
+    spec = _spec_of_type(eff)
+    if spec is None:
+        return None
+    if spec.particle_torque is None:
+        return lambda eff, i, w, t: None
+    return spec.particle_torque
+
+
+def apply_particle_torques(effects, i, w, t):
+    """Add every effect's particle torque to t[i]."""
+    for eff in effects:
+        _particle_torque(eff, i, w, t)
+
+
+@overload(apply_particle_torques)
+def _ov_apply_particle_torques(effects, i, w, t):
+    if not isinstance(effects, types.BaseTuple):
+        return None
+    if len(effects) == 0:
+        return lambda effects, i, w, t: None
+
+    def impl(effects, i, w, t):
+        for eff in literal_unroll(effects):
+            _particle_torque(eff, i, w, t)
+
+    return impl
+
+
+def has_tangential_forces(effects):
+    """Compile-time constant: does any effect in the tuple define a tangential force?"""
+    return any(spec_of(e).tangential_force is not None for e in effects)
+
+
+@overload(has_tangential_forces)
+def _ov_has_tangential_forces(effects):
+    if not isinstance(effects, types.BaseTuple):
+        return None
+    flag = any((s := _spec_of_type(t)) is not None and s.tangential_force is not None
+               for t in effects)
+    if flag:
+        return lambda effects: True
+    return lambda effects: False
+
+
+def _state_size(eff):
+    return spec_of(eff).pair_state
+
+
+@overload(_state_size)
+def _ov_state_size(eff):
+    spec = _spec_of_type(eff)
+    if spec is None:
+        return None
+    size = int(spec.pair_state)
+    return lambda eff: size
+
+
+def pair_state_size(effects):
+    """Compile-time constant: doubles of per-contact state the effects keep in all."""
+    return sum(spec_of(e).pair_state for e in effects)
+
+
+@overload(pair_state_size)
+def _ov_pair_state_size(effects):
+    if not isinstance(effects, types.BaseTuple):
+        return None
+    size = sum(int(s.pair_state) for t in effects if (s := _spec_of_type(t)) is not None)
+    return lambda effects: size
+
+
+def _tangential(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+    hook = spec_of(eff).tangential_force
+    if hook is None:
+        return 0.0, 0.0, 0.0, False
+    return hook(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance)
+
+
+@overload(_tangential)
+def _ov_tangential(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+    spec = _spec_of_type(eff)
+    if spec is None:
+        return None
+    if spec.tangential_force is None:
+        return lambda eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance: (
+            0.0, 0.0, 0.0, False)
+    return spec.tangential_force
+
+
+def apply_tangential_forces(effects, s, k, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+    """Sum of the effects' tangential forces on i at contact k, and whether any slides.
+
+    Each effect reads its own columns of the per-contact state ``s`` (offsets in the
+    order of the tuple)."""
+    ftx = fty = ftz = 0.0
+    sliding = False
+    c0 = 0
+    for eff in effects:
+        gx, gy, gz, g_sl = _tangential(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt,
+                                       advance)
+        ftx += gx
+        fty += gy
+        ftz += gz
+        sliding = sliding or g_sl
+        c0 += _state_size(eff)
+    return ftx, fty, ftz, sliding
+
+
+@overload(apply_tangential_forces)
+def _ov_apply_tangential_forces(effects, s, k, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+    if not isinstance(effects, types.BaseTuple):
+        return None
+
+    def impl(effects, s, k, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+        ftx = 0.0
+        fty = 0.0
+        ftz = 0.0
+        sliding = False
+        c0 = 0
+        for eff in literal_unroll(effects):
+            gx, gy, gz, g_sl = _tangential(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn,
+                                           dt, advance)
+            ftx += gx
+            fty += gy
+            ftz += gz
+            sliding = sliding or g_sl
+            c0 += _state_size(eff)
+        return ftx, fty, ftz, sliding
+
+    return impl
+
+
 # Built-in effects register themselves on import; a new effect adds one line here.
-from loosejam.dem.effects import viscous_damping  # noqa: E402, F401
+from loosejam.dem.effects import friction, viscous_damping  # noqa: E402, F401
