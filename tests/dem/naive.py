@@ -67,3 +67,78 @@ def evaluate(x, d, box, law="hertz", eps=1.0):
     np.add.at(forces, i, -fij)
     stress = np.einsum("ka,kb->ab", fij, rij) / np.prod(box)
     return float(np.sum(energy)), forces, stress, int(keep.sum())
+
+
+def frictional_run(x, d, box, v, w, *, mu, ratio=2.0 / 7.0, gamma_t=0.0, gamma=0.0,
+                   gamma_rot=None, dt, steps, density=False, eps=1.0):
+    """Twin of the rigid-body kernel (Hertz + friction + damping), all pairs per step.
+
+    Springs in a dict keyed by (i, j), i < j (i's against j). Returns final x, v, w,
+    the contact forces and torques at the end (no damping), the contact virial
+    sum F_ij (x) r_ij / V, and the springs.
+    """
+    x, v, w = (np.array(a, dtype=float) for a in (x, v, w))
+    d = np.asarray(d, float)
+    box = np.asarray(box, float) * np.ones(3)
+    gamma_rot = gamma if gamma_rot is None else gamma_rot
+    m = d**3 if density else np.ones_like(d)
+    inertia = m * d**2 / 10.0
+    springs: dict = {}
+
+    def forces(advance, with_damping):
+        f = np.zeros_like(x)
+        t = np.zeros_like(x)
+        stress = np.zeros((3, 3))
+        for i in range(len(d)):
+            for j in range(i + 1, len(d)):
+                rij = min_image(x[j] - x[i], box)
+                r = np.linalg.norm(rij)
+                sig = 0.5 * (d[i] + d[j])
+                if r >= sig:
+                    if advance:
+                        springs.pop((i, j), None)
+                    continue
+                n = rij / r
+                delta = sig - r
+                h = delta / sig
+                fn = eps / sig * h**1.5
+                kn = 1.5 * eps / sig**2 * np.sqrt(h)
+                ai = (d[i] / 2 - delta / 2) * n
+                aj = -(d[j] / 2 - delta / 2) * n
+                u = (v[i] + np.cross(w[i], ai)) - (v[j] + np.cross(w[j], aj))
+                ut = u - (u @ n) * n
+                xi = springs.get((i, j), np.zeros(3))
+                if xi @ xi > 0:
+                    rot = xi - (xi @ n) * n
+                    xi = rot * np.linalg.norm(xi) / np.linalg.norm(rot)
+                if advance:
+                    xi = xi + ut * dt
+                kt = ratio * kn
+                ft = -kt * xi - gamma_t * ut
+                if np.linalg.norm(ft) > mu * fn:
+                    ft = mu * fn * ft / np.linalg.norm(ft)
+                    xi = -(ft + gamma_t * ut) / kt
+                if advance:
+                    springs[(i, j)] = xi
+                fij = fn * n - ft  # on j from i
+                f[i] -= fij
+                f[j] += fij
+                t[i] += np.cross(ai, ft)
+                t[j] += np.cross(aj, -ft)
+                stress += np.outer(fij, rij)
+        if with_damping:
+            f -= gamma * v
+            t -= gamma_rot * w
+        return f, t, stress / np.prod(box)
+
+    f, t, _ = forces(False, True)
+    for step in range(steps):
+        kick = 0.5 * dt if step == 0 else dt
+        v += kick * f / m[:, None]
+        w += kick * t / inertia[:, None]
+        x += dt * v
+        f, t, _ = forces(True, True)
+    v += 0.5 * dt * f / m[:, None]
+    w += 0.5 * dt * t / inertia[:, None]
+    f, t, stress = forces(False, False)
+    return x, v, w, f, t, stress, springs

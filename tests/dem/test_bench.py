@@ -77,5 +77,5 @@ def test_engine_package_holds_no_benchmark():
     import pkgutil
 
     names = {m.name for m in pkgutil.iter_modules(loosejam.dem.__path__)}
-    assert names == {"dynamics", "effects", "fire", "forces", "laws", "lbfgs", "neighbours",
-                     "scene", "state"}
+    assert names == {"common", "dynamics", "effects", "fire", "forces", "laws", "lbfgs",
+                     "neighbours", "rotation", "scene", "state"}

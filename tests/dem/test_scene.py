@@ -23,7 +23,7 @@ def test_scene_from_config_reads_law_skin_effects_and_fire():
         }
     )
     assert sc.law == "harmonic" and sc.skin == 0.25
-    assert sc.effects == (ViscousDamping(0.3),)
+    assert sc.effects == (ViscousDamping(0.3, 0.3),)  # gamma_rot defaults to gamma
     c = sc.fire.constants()
     assert c.dt_max == pytest.approx(0.1) and c.dt_min == pytest.approx(2e-4)
     assert c.n_delay == 10 and c.f_inc == 1.1 and c.alpha_start == 0.25
@@ -55,14 +55,16 @@ def test_frictionless_scene_kernel_is_specialised_without_effects(small_binary):
     assert any("Hertz(float64 x 1), Tuple(())," in s for s in sigs)
     # no velocity or per-contact state is allocated on the state
     assert small_binary.velocities is None
-    assert set(vars(small_binary)) == {"positions", "diameters", "box", "velocities", "_neighbours"}
+    assert small_binary.angular_velocities is None and small_binary.pair_state is None
+    assert set(vars(small_binary)) == {"positions", "diameters", "box", "velocities",
+                                       "angular_velocities", "pair_state", "_neighbours"}
 
 
 def test_damped_scene_compiles_its_own_specialisation(small_binary):
     sc = Scene.from_config({"effects": [{"name": "viscous_damping", "gamma": 1.0}]})
     run_dynamics(small_binary, sc, n_steps=3, dt=0.01)
     sigs = [str(s) for s in dynamics_kernel.signatures]
-    assert any("UniTuple(ViscousDamping(float64 x 1), 1)" in s for s in sigs)
+    assert any("UniTuple(ViscousDamping(float64 x 2), 1)" in s for s in sigs)
 
 
 # The test effects live in the package (importable by numba's cache index).

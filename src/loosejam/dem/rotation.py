@@ -197,9 +197,11 @@ def rigid_dynamics_kernel(nl, v, w, f, t, law, effects, density, dt, n_steps, re
     n = x.shape[0]
     n_rebuilds = 0
     disp = displacements_since_build(nl)
-    s = insert_pair_state(nl.start, nl.idx, nl.perm, carry_i, carry_j, carry_v)
     if rebuild_first or must_rebuild(disp, nl.skin):
-        nl, disp, n_rebuilds, s = rebuild_list_carrying(nl, v, w, s, n_rebuilds)
+        # the springs come from the id-keyed carry below, not from the old list
+        empty = np.zeros((nl.idx.shape[0], carry_v.shape[1]))
+        nl, disp, n_rebuilds, s = rebuild_list_carrying(nl, v, w, empty, n_rebuilds)
+    s = insert_pair_state(nl.start, nl.idx, nl.perm, carry_i, carry_j, carry_v)
     inv_m = np.empty(n)
     inv_i = np.empty(n)
     inverse_masses(nl.d, density, inv_m, inv_i)

@@ -32,7 +32,7 @@ in the tuple: for the empty tuple (the frictionless jamming scene) they expand t
 nothing, and ``has_pair_forces(effects)`` is the compile-time constant False, so the
 pair branch is folded away by LLVM. A scene's kernel is therefore a separate
 specialisation (visible in ``kernel.signatures``, e.g. ``Tuple(())`` vs.
-``UniTuple(ViscousDamping(float64 x 1), 1)``) that contains exactly the named effects,
+``UniTuple(ViscousDamping(float64 x 2), 1)``) that contains exactly the named effects,
 and is cached on disk by numba (``cache=True``) like any other signature.
 
 Per-contact state. An effect declares ``pair_state`` (doubles kept per contact) in its
