@@ -270,3 +270,24 @@ def test_damped_frictional_packing_comes_to_rest_in_mechanical_balance():
     assert torque < 1e-4 < np.max(np.linalg.norm(first.torques, axis=1) / st.diameters)
     assert np.max(np.linalg.norm(res.forces, axis=1)) < 1e-5
     assert res.pressure > 1e-3 and res.n_contacts > 400 and 0.0 < res.sliding_fraction < 0.2
+
+
+def test_schema_scene_defaults_are_the_engines():
+    import yaml
+
+    from loosejam.config import schema_path
+    from loosejam.dem.effects.friction import Friction
+    from loosejam.dem.effects.viscous_damping import ViscousDamping
+
+    defs = yaml.safe_load(schema_path().read_text())["$defs"]
+    scene = Scene()
+    for key, rule in defs["scene"]["properties"].items():
+        if key != "effects":
+            assert getattr(scene, key) == rule["default"], key
+    for key, rule in defs["friction"]["properties"].items():
+        if key != "name":
+            assert Friction._field_defaults[key] == pytest.approx(rule["default"], rel=1e-15)
+    assert defs["viscous_damping"]["properties"]["gamma"]["default"] == \
+        ViscousDamping._field_defaults["gamma"]
+    assert set(defs["scene"]["properties"]["effects"]["items"]["anyOf"][0]["enum"]) == \
+        {"viscous_damping", "friction"}

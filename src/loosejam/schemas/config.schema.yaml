@@ -467,3 +467,55 @@ properties:
           simulation's protocol_settings (e.g. md_strain_rate for a faster CI run).
         type: object
         default: {}
+$defs:
+  scene:
+    description: >
+      A DEM scene (loosejam.dem.Scene.from_config): contact law, skin, masses and the
+      effects it calls for. Not a key of config.yaml yet; the protocols build their
+      scenes from their settings, and the frictional protocol reads this definition.
+      A test keeps these defaults in step with the engine's.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      law: {type: string, enum: [hertz, harmonic], default: hertz,
+            description: Normal contact law}
+      eps: {type: number, exclusiveMinimum: 0, default: 1.0,
+            description: Contact stiffness (the energy unit)}
+      skin: {type: number, exclusiveMinimum: 0, default: 0.3,
+             description: "Verlet-list skin (d_l)"}
+      mass: {type: string, enum: [unit, density], default: unit,
+             description: "unit: m = 1 for every sphere; density: m = (d/d_l)^3. I = m d^2 / 10 (solid spheres)"}
+      effects:
+        description: Optional effects, each a name or a mapping with 'name' and its keys
+        type: array
+        default: []
+        items:
+          anyOf:
+            - {type: string, enum: [viscous_damping, friction]}
+            - {$ref: "#/$defs/viscous_damping"}
+            - {$ref: "#/$defs/friction"}
+  viscous_damping:
+    description: "Effect viscous_damping: F_i += -gamma v_i, T_i += -gamma_rot w_i"
+    type: object
+    additionalProperties: false
+    required: [name]
+    properties:
+      name: {const: viscous_damping, description: The effect's name}
+      gamma: {type: number, minimum: 0, default: 0.5,
+              description: "Translational damping coefficient (m/t0)"}
+      gamma_rot: {type: [number, "null"], minimum: 0, default: null,
+                  description: "Rotational damping coefficient (m d_l^2/t0), acts when the scene rotates; null: the number gamma"}
+  friction:
+    description: "Effect friction: Cundall-Strack tangential spring with Coulomb limit (docs/dem.md, Friction)"
+    type: object
+    additionalProperties: false
+    required: [name]
+    properties:
+      name: {const: friction, description: The effect's name}
+      mu: {type: number, minimum: 0, default: 0.5,
+           description: "Coulomb coefficient: |F_t| <= mu |F_n|"}
+      stiffness_ratio: {type: number, exclusiveMinimum: 0, default: 0.2857142857142857,
+                        description: "k_t / (dF_n/d overlap) at the current overlap (2/7, Silbert 2010)"}
+      gamma_t: {type: number, minimum: 0, default: 0.0,
+                description: "Tangential damping (m/t0): F_t = -k_t xi - gamma_t u_t"}
