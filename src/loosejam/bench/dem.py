@@ -18,15 +18,27 @@ rebuild (ns per particle), then
 ``scaling_max_over_min``; ``rebuilds_per_1000_steps``; ``rebuild_ns_per_particle``
 (one neighbour-list build);
 ``dynamics_ns_per_particle_step`` (velocity Verlet, no effect),
-``damped_dynamics_ns_per_particle_step`` (with viscous damping) on the line before
-the last and, last, ``ns_per_particle_step`` (FIRE).
+``damped_dynamics_ns_per_particle_step`` (with viscous damping),
+``friction_dynamics_ns_per_particle_step`` (the standard system first minimised by
+FIRE, then damped frictional dynamics: friction mu = 0.5, viscous damping gamma =
+gamma_rot = 1, rotation, dt = 0.02) on the line before the last and, last,
+``ns_per_particle_step`` (FIRE). With ``--lammps PYTHON`` (an interpreter with the PyPI
+``lammps`` wheel; its MPI libraries are looked up in PYTHON's ../lib) the same
+minimised state runs in LAMMPS ``pair_style granular`` hertz + tangential mindlin +
+``fix nve/sphere`` (:mod:`loosejam.bench.lammps_peer`), interleaved with the engine,
+and ``lammps_friction_ns_per_particle_step`` and ``friction_over_lammps`` are printed
+before the friction line.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
+import tempfile
 import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -123,6 +135,65 @@ def time_dynamics(start: State, scene: Scene, steps: int, repeats: int) -> float
     return float(np.median(times)) / (start.n * steps) * 1e9
 
 
+FRICTION_MU = 0.5
+FRICTION_GAMMA = 1.0
+FRICTION_DT = 0.02
+
+
+def friction_scene(skin: float) -> Scene:
+    """The frictional benchmark scene: Hertz, friction mu = 0.5, damping gamma = 1."""
+    return Scene.from_config({"law": "hertz", "skin": skin, "effects": [
+        {"name": "viscous_damping", "gamma": FRICTION_GAMMA},
+        {"name": "friction", "mu": FRICTION_MU}]})
+
+
+def minimised_start(start: State, skin: float) -> State:
+    """The standard start relaxed by FIRE (2000 iterations at most, force_tol 1e-3)."""
+    s = start.copy()
+    minimise(s, _fire_scene(skin), max_steps=2000, force_tol=1e-3)
+    s._neighbours = None
+    return s
+
+
+def write_lammps_data(state: State, path: Path) -> None:
+    """``atom_style sphere`` data file of ``state`` with densities giving m = 1 (one type
+    per distinct diameter, announced in ``# type_diameter T D`` comment lines)."""
+    sizes = sorted(set(state.diameters.tolist()))
+    box = state.box.tolist()
+    kind = {d: k + 1 for k, d in enumerate(sizes)}
+    lines = ["loosejam benchmark state", "", f"{state.n} atoms", f"{len(sizes)} atom types",
+             f"0 {box[0]!r} xlo xhi", f"0 {box[1]!r} ylo yhi", f"0 {box[2]!r} zlo zhi", ""]
+    lines += [f"# type_diameter {kind[d]} {d!r}" for d in sizes]
+    lines += ["", "Atoms # sphere", ""]
+    for i, (x, d) in enumerate(zip(state.positions.tolist(), state.diameters.tolist(),
+                                   strict=True)):
+        rho = 6.0 / (np.pi * d**3)
+        lines.append(f"{i + 1} {kind[d]} {d!r} {rho!r} {x[0]!r} {x[1]!r} {x[2]!r}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def time_lammps(python: str, state: State, steps: int, skin: float) -> float:
+    """ns per particle-step of the LAMMPS peer on ``state`` (one run, in a subprocess).
+
+    Raises RuntimeError with LAMMPS's stderr if the peer fails.
+    """
+    peer = Path(__file__).with_name("lammps_peer.py")
+    lib = Path(python).absolute().parent.parent / "lib"  # the venv, not its interpreter
+    env = dict(os.environ, OMP_NUM_THREADS="1",
+               LD_LIBRARY_PATH=f"{lib}:{os.environ.get('LD_LIBRARY_PATH', '')}")
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "state.data"
+        write_lammps_data(state, data)
+        out = subprocess.run([python, str(peer), str(data), str(steps), repr(FRICTION_DT),
+                              repr(FRICTION_MU), repr(FRICTION_GAMMA), repr(skin)],
+                             capture_output=True, text=True, env=env, check=False)
+    if out.returncode != 0:
+        raise RuntimeError(f"lammps peer failed: {out.stderr.strip()[-500:]}")
+    line = next(ln for ln in out.stdout.splitlines()
+                if ln.startswith("lammps_friction_ns_per_particle_step="))
+    return float(line.split("=", 1)[1])
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Run the benchmark (see the module docstring); options --n --phi --steps --skin."""
     p = argparse.ArgumentParser(
@@ -145,6 +216,9 @@ def main(argv: Sequence[str] | None = None) -> None:
                         "two halves: N quantile diameters of mean 1, as a packing has them")
     p.add_argument("--polydispersity", type=float, default=None,
                    help="delta = s.d./mean of --distribution")
+    p.add_argument("--lammps", default=None, metavar="PYTHON",
+                   help="an interpreter with the PyPI lammps wheel: time the LAMMPS peer of "
+                        "the frictional line on the same state")
     args = p.parse_args(argv)
     if args.n < 2 or args.steps < 1 or args.repeats < 1:
         p.error("--n >= 2, --steps >= 1 and --repeats >= 1 are required")
@@ -209,6 +283,22 @@ def main(argv: Sequence[str] | None = None) -> None:
         f"damped_dynamics_ns_per_particle_step="
         f"{time_dynamics(start, damped, args.steps, args.repeats):.2f}"
     )
+    relaxed = minimised_start(start, args.skin)
+    friction = friction_scene(args.skin)
+    run_dynamics(relaxed.copy(), friction, n_steps=5, dt=FRICTION_DT)
+    ours, peers = [], []
+    for _ in range(args.repeats):
+        s = relaxed.copy()
+        ours.append(_cpu(lambda s=s: run_dynamics(s, friction, n_steps=args.steps,
+                                                  dt=FRICTION_DT)))
+        if args.lammps:
+            peers.append(time_lammps(args.lammps, relaxed, args.steps, args.skin))
+    ns_friction = float(np.median(ours)) / (start.n * args.steps) * 1e9
+    if args.lammps:
+        ns_lammps = float(np.median(peers))
+        print(f"lammps_friction_ns_per_particle_step={ns_lammps:.2f}")
+        print(f"friction_over_lammps={ns_friction / ns_lammps:.3f}")
+    print(f"friction_dynamics_ns_per_particle_step={ns_friction:.2f}")
     print(f"ns_per_particle_step={ns_fire:.2f}")
 
 

@@ -111,15 +111,15 @@ def contact_pass(nl, s, v, w, f, t, law, effects, buf, dt, advance, final, stres
             j = idx[k]
             fn = gs[b]
             fx, fy, fz = gx[b], gy[b], gz[b]
-            dx = x[j, 0] - x[i, 0]
-            dx -= lx * np.rint(dx * ilx)
-            dy = x[j, 1] - x[i, 1]
-            dy -= ly * np.rint(dy * ily)
-            dz = x[j, 2] - x[i, 2]
-            dz -= lz * np.rint(dz * ilz)
-            if has_tangential_forces(effects):
+            if fn > 0.0:
+                dx = x[j, 0] - x[i, 0]
+                dx -= lx * np.rint(dx * ilx)
+                dy = x[j, 1] - x[i, 1]
+                dy -= ly * np.rint(dy * ily)
+                dz = x[j, 2] - x[i, 2]
+                dz -= lz * np.rint(dz * ilz)
                 r = np.sqrt(dx * dx + dy * dy + dz * dz)
-                if fn > 0.0 and r > 0.0:
+                if has_tangential_forces(effects) and r > 0.0:
                     inv_r = 1.0 / r
                     nx, ny, nz = dx * inv_r, dy * inv_r, dz * inv_r
                     sig = 0.5 * (d[i] + d[j])
@@ -152,9 +152,19 @@ def contact_pass(nl, s, v, w, f, t, law, effects, buf, dt, advance, final, stres
                     t[j, 0] += aj * qx
                     t[j, 1] += aj * qy
                     t[j, 2] += aj * qz
-                elif advance:
-                    for c in range(s.shape[1]):
-                        s[k, c] = 0.0  # an open contact forgets its history
+                if final:
+                    stress[0, 0] += fx * dx
+                    stress[0, 1] += fx * dy
+                    stress[0, 2] += fx * dz
+                    stress[1, 0] += fy * dx
+                    stress[1, 1] += fy * dy
+                    stress[1, 2] += fy * dz
+                    stress[2, 0] += fz * dx
+                    stress[2, 1] += fz * dy
+                    stress[2, 2] += fz * dz
+            elif advance:
+                for c in range(s.shape[1]):
+                    s[k, c] = 0.0  # an open contact forgets its history
             energy += ge[b]
             ncont += fn > 0.0
             f[i, 0] -= fx
@@ -163,16 +173,6 @@ def contact_pass(nl, s, v, w, f, t, law, effects, buf, dt, advance, final, stres
             f[j, 0] += fx
             f[j, 1] += fy
             f[j, 2] += fz
-            if final and fn > 0.0:
-                stress[0, 0] += fx * dx
-                stress[0, 1] += fx * dy
-                stress[0, 2] += fx * dz
-                stress[1, 0] += fy * dx
-                stress[1, 1] += fy * dy
-                stress[1, 2] += fy * dz
-                stress[2, 0] += fz * dx
-                stress[2, 1] += fz * dy
-                stress[2, 2] += fz * dz
     if not final:
         for i in range(n):
             apply_particle_forces(effects, i, x, v, f)
