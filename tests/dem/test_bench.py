@@ -43,8 +43,11 @@ def test_main_prints_the_contract_lines(capsys):
     values = dict(line.split("=", 1) for line in lines if " " not in line)
     for name in ("scene_fire_ns_per_particle_step", "handwritten_fire_ns_per_particle_step",
                  "scene_over_handwritten", "dynamics_ns_per_particle_step",
-                 "damped_dynamics_ns_per_particle_step"):
+                 "damped_dynamics_ns_per_particle_step",
+                 "friction_dynamics_ns_per_particle_step"):
         assert float(values[name]) > 0.0, name
+    assert lines[-2].startswith("friction_dynamics_ns_per_particle_step=")
+    assert "lammps_friction_ns_per_particle_step" not in values  # only with --lammps
     assert lines[-1].startswith("ns_per_particle_step=") and float(lines[-1].split("=")[1]) > 0
     assert float(values["rebuild_ns_per_particle"]) > 0.0
     assert values["diameters"] == "halves(1.0,0.85)"
@@ -79,3 +82,17 @@ def test_engine_package_holds_no_benchmark():
     names = {m.name for m in pkgutil.iter_modules(loosejam.dem.__path__)}
     assert names == {"common", "dynamics", "effects", "fire", "forces", "laws", "lbfgs",
                      "neighbours", "rotation", "scene", "state"}
+
+
+def test_lammps_data_file_holds_the_state_with_unit_masses(tmp_path):
+    state = bench.minimised_start(bench.standard_state(200, 0.66), 0.2)
+    bench.write_lammps_data(state, tmp_path / "s.data")
+    text = (tmp_path / "s.data").read_text().splitlines()
+    atoms = [line.split() for line in text[text.index("Atoms # sphere") + 2:] if line]
+    assert len(atoms) == 200 and "2 atom types" in text
+    d = np.array([float(a[2]) for a in atoms])
+    rho = np.array([float(a[3]) for a in atoms])
+    x = np.array([[float(c) for c in a[4:7]] for a in atoms])
+    assert np.allclose(rho * np.pi / 6 * d**3, 1.0, rtol=1e-15)
+    assert np.array_equal(x, state.positions) and np.array_equal(d, state.diameters)
+    assert f"0 {float(state.box[0])!r} xlo xhi" in text

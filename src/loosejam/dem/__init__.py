@@ -1,12 +1,14 @@
-"""loosejam.dem: an in-house soft-sphere DEM for frictionless jamming (numba, serial).
+"""loosejam.dem: an in-house soft-sphere DEM for jamming (numba, serial), frictionless
+unless a scene names friction.
 
 Abstractions, one module each:
 
 * :mod:`~loosejam.dem.state`: a :class:`State` holds positions, diameters, the
-  periodic orthorhombic box and, only when a scene needs them, velocities.
+  periodic orthorhombic box and, only when a scene needs them, velocities, angular
+  velocities and per-contact state (:class:`PairState`).
 * :mod:`~loosejam.dem.laws`: contact laws (Hertz, harmonic) as typed records.
-* :mod:`~loosejam.dem.effects`: optional effects (viscous damping; the recipe for
-  friction, gravity, walls) as typed records plus numba hooks.
+* :mod:`~loosejam.dem.effects`: optional effects (viscous damping, friction; the
+  recipe for gravity, walls) as typed records plus numba hooks.
 * :mod:`~loosejam.dem.scene`: a :class:`Scene` (from a config mapping) names the law,
   the skin, FIRE parameters and the effects. The kernels take the law record and the
   tuple of effect records as arguments; numba compiles one specialisation per
@@ -17,7 +19,11 @@ Abstractions, one module each:
 * :mod:`~loosejam.dem.fire`: :func:`minimise` (FIRE 2.0, whole loop compiled).
 * :mod:`~loosejam.dem.lbfgs`: :func:`~loosejam.dem.lbfgs.polish` (L-BFGS from a nearly
   relaxed state: the last decades of force tolerance near jamming).
+* :mod:`~loosejam.dem.common`: what the kernels share (cache preparation, stop test,
+  result records).
 * :mod:`~loosejam.dem.dynamics`: :func:`run_dynamics` (velocity Verlet + effects).
+* :mod:`~loosejam.dem.rotation`: the rigid-body kernel (translation and rotation,
+  contact torques, springs carried through rebuilds) of a scene with friction.
 
 The benchmark and its hand-written reference kernel live outside the engine, in
 :mod:`loosejam.bench.dem` and :mod:`loosejam.bench.handwritten`.
@@ -38,7 +44,7 @@ from loosejam.dem.forces import Evaluation, evaluate
 from loosejam.dem.laws import Harmonic, Hertz
 from loosejam.dem.neighbours import contacts, pairs_within
 from loosejam.dem.scene import FireParams, Scene
-from loosejam.dem.state import State, random_state
+from loosejam.dem.state import PairState, State, random_state
 
 __all__ = [
     "EFFECTS",
@@ -49,6 +55,7 @@ __all__ = [
     "Harmonic",
     "Hertz",
     "MinimiseResult",
+    "PairState",
     "Scene",
     "State",
     "contacts",
