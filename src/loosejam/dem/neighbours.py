@@ -31,7 +31,8 @@ displacement is an outlier. Any box change invalidates the list (the grid and th
 minimum image depend on it).
 
 Per-contact state (friction's springs; :mod:`loosejam.dem.effects`). A scene whose
-effects keep K doubles per contact has an (len(idx), K) array aligned with ``idx``.
+effects keep K doubles per contact has a (K, len(idx)) array aligned with ``idx``
+(one row per double: the frictional pass loads and stores it with unit stride).
 It is carried through a rebuild by particle ids: :func:`extract_pair_state` lists
 the pairs with non-zero state as (original i, original j, values) before the re-sort,
 :func:`insert_pair_state` finds each of them in the new list (row min, partner max
@@ -376,14 +377,14 @@ def rebuild_list(nl, v, n_rebuilds):
 
 @njit(cache=True)
 def extract_pair_state(start, idx, perm, state):
-    """Pairs with non-zero state: (i, j) original ids (int64) and their rows of
-    ``state`` (M, K), in list order; the state is i's against j."""
+    """Pairs with non-zero state: (i, j) original ids (int64) and their columns of
+    ``state`` (K, len(idx)) as rows (M, K), in list order; the state is i's against j."""
     n = start.shape[0] - 1
-    kk = state.shape[1]
+    kk = state.shape[0]
     count = 0
     for k in range(start[n]):
         for c in range(kk):
-            if state[k, c] != 0.0:
+            if state[c, k] != 0.0:
                 count += 1
                 break
     ia = np.empty(count, dtype=np.int64)
@@ -394,27 +395,27 @@ def extract_pair_state(start, idx, perm, state):
         for k in range(start[i], start[i + 1]):
             keep = False
             for c in range(kk):
-                if state[k, c] != 0.0:
+                if state[c, k] != 0.0:
                     keep = True
             if keep:
                 ia[q] = perm[i]
                 ib[q] = perm[idx[k]]
                 for c in range(kk):
-                    vals[q, c] = state[k, c]
+                    vals[q, c] = state[c, k]
                 q += 1
     return ia, ib, vals
 
 
 @njit(cache=True)
 def insert_pair_state(start, idx, perm, ia, ib, vals):
-    """A fresh (len(idx), K) state array for the list (start, idx, perm) holding the
+    """A fresh (K, len(idx)) state array for the list (start, idx, perm) holding the
     id-keyed pairs (ia, ib, vals) of :func:`extract_pair_state` (zero elsewhere).
 
     A pair stored the other way round (its i now the higher sorted index) is negated.
     Pairs not in the list are dropped (they cannot be in contact)."""
     n = start.shape[0] - 1
     kk = vals.shape[1]
-    state = np.zeros((idx.shape[0], kk))
+    state = np.zeros((kk, idx.shape[0]))
     inv = np.empty(n, dtype=np.int64)
     for k in range(n):
         inv[perm[k]] = k
@@ -428,7 +429,7 @@ def insert_pair_state(start, idx, perm, ia, ib, vals):
         for k in range(start[a], start[a + 1]):
             if np.int64(idx[k]) == b:
                 for c in range(kk):
-                    state[k, c] = sign * vals[q, c]
+                    state[c, k] = sign * vals[q, c]
                 break
     return state
 

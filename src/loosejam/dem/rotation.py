@@ -44,7 +44,7 @@ from loosejam.dem.effects import (
     apply_tangential_forces,
     has_tangential_forces,
 )
-from loosejam.dem.forces import BUF_PAD, PAIR_BLOCK, pair_block
+from loosejam.dem.forces import BUF_PAD, R_FLOOR, pair_block
 from loosejam.dem.laws import pair_stiffness
 from loosejam.dem.neighbours import (
     Displacements,
@@ -69,28 +69,56 @@ def inverse_masses(d, density, inv_m, inv_i):
         inv_i[i] = 10.0 / (m * d[i] * d[i])
 
 
+# Pairs per block of the frictional pass: its 19 buffers (19 x 2 kB) stay in L1.
+CONTACT_BLOCK = 256
+# Rows of the frictional pass's work array (see contact_pass).
+CONTACT_ROWS = 19
+
+
+@njit(cache=True, inline="always")
+def _min_image(dx, dy, dz, box, ilx, ily, ilz):
+    """Minimum image of a separation (ilx, ... = 1 / box sides), as the pair passes."""
+    return (dx - box[0] * np.rint(dx * ilx), dy - box[1] * np.rint(dy * ily),
+            dz - box[2] * np.rint(dz * ilz))
+
+
 @njit(cache=True, error_model="numpy")
 def contact_pass(nl, s, v, w, f, t, law, effects, buf, dt, advance, final, stress):
     """Add contact forces and torques (and effects) to f and t over the list of ``nl``.
 
-    s: per-contact state (len(idx), K); ``advance``: update it (False in a run's opening
+    s: per-contact state (K, len(idx)); ``advance``: update it (False in a run's opening
     and closing passes); ``final``: the closing pass, contact forces only (no particle
-    effects) and the contact virial into stress (3, 3). Normal forces are
-    evaluated by blocks exactly as :func:`loosejam.dem.forces.force_pass` does. Returns
-    (energy, contacts, sliding contacts).
+    effects) and the contact virial into stress (3, 3). buf: a (CONTACT_ROWS,
+    CONTACT_BLOCK + BUF_PAD) work array. Returns (energy, contacts, sliding contacts).
+
+    By blocks of pairs, like :func:`loosejam.dem.forces.force_pass`: gather (scalar)
+    the separations and, with a tangential effect, v_i - v_j, w_i, w_j and the radii;
+    the normal law (:func:`~loosejam.dem.forces.pair_block`, the frictionless pass's
+    own SIMD loop, so the normal forces are those of the frictionless kernel bit for
+    bit); with a tangential effect two branch-free loops over every pair of the block
+    that vectorise (a pair not in contact gets zeros), the contact geometry and slip,
+    then the effects' tangential forces; scatter (scalar). Two loops, not one: LLVM
+    vectorises a loop only while it touches few enough arrays. An open contact
+    forgets its state.
     """
     x, d, rows, idx, box = nl.x, nl.d, nl.rows, nl.idx, nl.box
     n = x.shape[0]
     m = nl.start[n]
     nbuf = buf.shape[1] - BUF_PAD
-    gx = buf[0]
-    gy = buf[1]
-    gz = buf[2]
-    gs = buf[3]
-    ge = buf[4]
+    gx, gy, gz, gs, ge = buf[0], buf[1], buf[2], buf[3], buf[4]
+    # raw separations x_j - x_i, then the unit normal
+    nx_, ny_, nz_ = buf[5], buf[6], buf[7]
+    # v_i - v_j, then the slip u, then n x F_t
+    qx_, qy_, qz_ = buf[8], buf[9], buf[10]
+    # w_i, w_j; then kn_ holds dF_n/d(overlap) of a contact, -1 for any other pair
+    wix, wiy, wiz = buf[11], buf[12], buf[13]
+    wjx, wjy, wjz = buf[14], buf[15], buf[16]
+    kn_ = buf[11]
+    # R_i, R_j, then the branch lengths a_i, a_j
+    ai_, aj_ = buf[17], buf[18]
+    tangential = has_tangential_forces(effects)
     pi = rows[0]
-    lx, ly, lz = box[0], box[1], box[2]
-    ilx, ily, ilz = 1.0 / lx, 1.0 / ly, 1.0 / lz
+    ilx, ily, ilz = 1.0 / box[0], 1.0 / box[1], 1.0 / box[2]
     energy = 0.0
     ncont = 0
     nslide = 0
@@ -100,71 +128,85 @@ def contact_pass(nl, s, v, w, f, t, law, effects, buf, dt, advance, final, stres
         for b in range(nb):
             i = pi[k0 + b]
             j = idx[k0 + b]
-            gx[b] = x[j, 0] - x[i, 0]
-            gy[b] = x[j, 1] - x[i, 1]
-            gz[b] = x[j, 2] - x[i, 2]
+            ex = x[j, 0] - x[i, 0]
+            ey = x[j, 1] - x[i, 1]
+            ez = x[j, 2] - x[i, 2]
+            gx[b], gy[b], gz[b] = ex, ey, ez
             gs[b] = 0.5 * (d[i] + d[j])
+            if tangential:
+                nx_[b], ny_[b], nz_[b] = ex, ey, ez
+                qx_[b] = v[i, 0] - v[j, 0]
+                qy_[b] = v[i, 1] - v[j, 1]
+                qz_[b] = v[i, 2] - v[j, 2]
+                wix[b], wiy[b], wiz[b] = w[i, 0], w[i, 1], w[i, 2]
+                wjx[b], wjy[b], wjz[b] = w[j, 0], w[j, 1], w[j, 2]
+                ai_[b] = 0.5 * d[i]
+                aj_[b] = 0.5 * d[j]
         pair_block(law, nb, box, gx, gy, gz, gs, ge)
+        if tangential:
+            for b in range(nb):
+                dx, dy, dz = _min_image(nx_[b], ny_[b], nz_[b], box, ilx, ily, ilz)
+                r = np.sqrt(dx * dx + dy * dy + dz * dz)
+                # r = 0 (no contact direction): n = 0, so that the torque terms are 0
+                inv_r = 1.0 / max(r, R_FLOOR)
+                nx, ny, nz = dx * inv_r, dy * inv_r, dz * inv_r
+                sig = ai_[b] + aj_[b]  # = 0.5 (d_i + d_j) exactly (halving is exact)
+                delta = sig - r
+                ai = ai_[b] - 0.5 * delta
+                aj = aj_[b] - 0.5 * delta
+                # u = v_i - v_j + (a_i w_i + a_j w_j) x n
+                cx = ai * wix[b] + aj * wjx[b]
+                cy = ai * wiy[b] + aj * wjy[b]
+                cz = ai * wiz[b] + aj * wjz[b]
+                qx_[b] = qx_[b] + (cy * nz - cz * ny)
+                qy_[b] = qy_[b] + (cz * nx - cx * nz)
+                qz_[b] = qz_[b] + (cx * ny - cy * nx)
+                inv_sig = 1.0 / sig
+                # h >= 0 for contacts; the clamp keeps other lanes' sqrt off libm (errno)
+                kn = pair_stiffness(law, max(delta * inv_sig, 0.0), inv_sig)
+                kn_[b] = kn if (gs[b] > 0.0) & (r > 0.0) else -1.0
+                nx_[b], ny_[b], nz_[b] = nx, ny, nz
+                ai_[b], aj_[b] = ai, aj
+            for b in range(nb):
+                nx, ny, nz = nx_[b], ny_[b], nz_[b]
+                kn = kn_[b]
+                # an unsigned index: no negative-index wraparound, so that numba's
+                # address of s[c, k] stays affine in b and the loop vectorises
+                ftx, fty, ftz, sliding = apply_tangential_forces(
+                    effects, s, np.uint64(k0 + b), kn >= 0.0, nx, ny, nz, qx_[b], qy_[b],
+                    qz_[b], gs[b], kn, dt, advance)
+                nslide += sliding
+                # force on j from i: the normal part less F_t (F_t acts on i)
+                gx[b] -= ftx
+                gy[b] -= fty
+                gz[b] -= ftz
+                # n x F_t; T_i = a_i n x F_t, T_j = a_j n x F_t
+                qx_[b] = ny * ftz - nz * fty
+                qy_[b] = nz * ftx - nx * ftz
+                qz_[b] = nx * fty - ny * ftx
+        if advance:
+            for c in range(s.shape[0]):
+                for b in range(nb):
+                    # an open contact forgets its history
+                    k = np.uint64(k0 + b)
+                    s[c, k] = s[c, k] if gs[b] > 0.0 else 0.0
         for b in range(nb):
-            k = k0 + b
-            i = pi[k]
-            j = idx[k]
+            i = pi[k0 + b]
+            j = idx[k0 + b]
             fn = gs[b]
             fx, fy, fz = gx[b], gy[b], gz[b]
-            if fn > 0.0:
-                dx = x[j, 0] - x[i, 0]
-                dx -= lx * np.rint(dx * ilx)
-                dy = x[j, 1] - x[i, 1]
-                dy -= ly * np.rint(dy * ily)
-                dz = x[j, 2] - x[i, 2]
-                dz -= lz * np.rint(dz * ilz)
-                r = np.sqrt(dx * dx + dy * dy + dz * dz)
-                if has_tangential_forces(effects) and r > 0.0:
-                    inv_r = 1.0 / r
-                    nx, ny, nz = dx * inv_r, dy * inv_r, dz * inv_r
-                    sig = 0.5 * (d[i] + d[j])
-                    delta = sig - r
-                    ai = 0.5 * d[i] - 0.5 * delta
-                    aj = 0.5 * d[j] - 0.5 * delta
-                    # u = v_i - v_j + (a_i w_i + a_j w_j) x n
-                    cx = ai * w[i, 0] + aj * w[j, 0]
-                    cy = ai * w[i, 1] + aj * w[j, 1]
-                    cz = ai * w[i, 2] + aj * w[j, 2]
-                    ux = v[i, 0] - v[j, 0] + (cy * nz - cz * ny)
-                    uy = v[i, 1] - v[j, 1] + (cz * nx - cx * nz)
-                    uz = v[i, 2] - v[j, 2] + (cx * ny - cy * nx)
-                    inv_sig = 1.0 / sig
-                    kn = pair_stiffness(law, delta * inv_sig, inv_sig)
-                    ftx, fty, ftz, sliding = apply_tangential_forces(
-                        effects, s, k, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance)
-                    nslide += sliding
-                    # force on j from i: the normal part less F_t (F_t acts on i)
-                    fx -= ftx
-                    fy -= fty
-                    fz -= ftz
-                    # n x F_t; T_i = a_i n x F_t, T_j = a_j n x F_t
-                    qx = ny * ftz - nz * fty
-                    qy = nz * ftx - nx * ftz
-                    qz = nx * fty - ny * ftx
-                    t[i, 0] += ai * qx
-                    t[i, 1] += ai * qy
-                    t[i, 2] += ai * qz
-                    t[j, 0] += aj * qx
-                    t[j, 1] += aj * qy
-                    t[j, 2] += aj * qz
-                if final:
-                    stress[0, 0] += fx * dx
-                    stress[0, 1] += fx * dy
-                    stress[0, 2] += fx * dz
-                    stress[1, 0] += fy * dx
-                    stress[1, 1] += fy * dy
-                    stress[1, 2] += fy * dz
-                    stress[2, 0] += fz * dx
-                    stress[2, 1] += fz * dy
-                    stress[2, 2] += fz * dz
-            elif advance:
-                for c in range(s.shape[1]):
-                    s[k, c] = 0.0  # an open contact forgets its history
+            if final and fn > 0.0:
+                dx, dy, dz = _min_image(x[j, 0] - x[i, 0], x[j, 1] - x[i, 1],
+                                        x[j, 2] - x[i, 2], box, ilx, ily, ilz)
+                stress[0, 0] += fx * dx
+                stress[0, 1] += fx * dy
+                stress[0, 2] += fx * dz
+                stress[1, 0] += fy * dx
+                stress[1, 1] += fy * dy
+                stress[1, 2] += fy * dz
+                stress[2, 0] += fz * dx
+                stress[2, 1] += fz * dy
+                stress[2, 2] += fz * dz
             energy += ge[b]
             ncont += fn > 0.0
             f[i, 0] -= fx
@@ -173,6 +215,15 @@ def contact_pass(nl, s, v, w, f, t, law, effects, buf, dt, advance, final, stres
             f[j, 0] += fx
             f[j, 1] += fy
             f[j, 2] += fz
+            if tangential:
+                ai, aj = ai_[b], aj_[b]
+                qx, qy, qz = qx_[b], qy_[b], qz_[b]
+                t[i, 0] += ai * qx
+                t[i, 1] += ai * qy
+                t[i, 2] += ai * qz
+                t[j, 0] += aj * qx
+                t[j, 1] += aj * qy
+                t[j, 2] += aj * qz
     if not final:
         for i in range(n):
             apply_particle_forces(effects, i, x, v, f)
@@ -199,7 +250,7 @@ def rigid_dynamics_kernel(nl, v, w, f, t, law, effects, density, dt, n_steps, re
     disp = displacements_since_build(nl)
     if rebuild_first or must_rebuild(disp, nl.skin):
         # the springs come from the id-keyed carry below, not from the old list
-        empty = np.zeros((nl.idx.shape[0], carry_v.shape[1]))
+        empty = np.zeros((carry_v.shape[1], nl.idx.shape[0]))
         nl, disp, n_rebuilds, s = rebuild_list_carrying(nl, v, w, empty, n_rebuilds)
     s = insert_pair_state(nl.start, nl.idx, nl.perm, carry_i, carry_j, carry_v)
     inv_m = np.empty(n)
@@ -207,7 +258,7 @@ def rigid_dynamics_kernel(nl, v, w, f, t, law, effects, density, dt, n_steps, re
     inverse_masses(nl.d, density, inv_m, inv_i)
     f[:, :] = 0.0
     t[:, :] = 0.0
-    buf = np.empty((5, PAIR_BLOCK + BUF_PAD))
+    buf = np.empty((CONTACT_ROWS, CONTACT_BLOCK + BUF_PAD))
     energy, ncont, nslide = contact_pass(nl, s, v, w, f, t, law, effects, buf, dt, False,
                                          False, stress)
     for step in range(n_steps):

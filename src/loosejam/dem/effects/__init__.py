@@ -12,14 +12,18 @@ Abstraction. An *effect* is a module that defines
    * ``pair_force(eff, i, j, dx, dy, dz, r, sigma, x, v) -> (fx, fy, fz)``: an extra
      central-or-not force on j from i (on i the opposite) for every pair in contact
      (r < sigma), with (dx, dy, dz) = x_j - x_i (minimum image), no state;
-   * ``tangential_force(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance)
-     -> (ftx, fty, ftz, sliding)``: a force on i acting at the contact point of the
-     pair k (its opposite on j; the rigid-body kernel of :mod:`loosejam.dem.rotation`
-     turns it into torques on both), from the unit normal n (i to j), the slip
-     velocity u of i against j at the contact point, the normal force magnitude fn
-     and the law's incremental stiffness kn = dF_n/d(overlap). The effect's per-contact
-     state is ``s[k, c0:c0 + pair_state]``; it may update it only when ``advance``
-     (not in the opening pass of a run). ``sliding``: at a Coulomb-type limit;
+   * ``tangential_force(eff, s, k, c0, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt,
+     advance) -> (ftx, fty, ftz, sliding)``: a force on i acting at the contact point of
+     the listed pair k (its opposite on j; the rigid-body kernel of
+     :mod:`loosejam.dem.rotation` turns it into torques on both), from the unit normal
+     n (i to j), the slip velocity u of i against j at the contact point, the normal
+     force magnitude fn and the law's incremental stiffness kn = dF_n/d(overlap). The
+     effect's per-contact state is ``s[c0:c0 + pair_state, k]`` (k unsigned); it may
+     update it only when ``advance`` (not in the opening pass of a run) and
+     ``touching``. ``sliding``: at a Coulomb-type limit. The kernel calls it for every
+     listed pair of a block in one vectorised loop (the hook is inlined): it must be
+     branch-free (selects, not ``if``) and, for a pair not ``touching`` (whose other
+     arguments may be meaningless), return (0, 0, 0, False) and keep the state;
    * ``particle_torque(eff, i, w, t)``: add a torque to ``t[i]`` from the angular
      velocity ``w[i]`` (rotational damping), in the rigid-body kernel only;
 
@@ -324,65 +328,66 @@ def _ov_pair_state_size(effects):
     return lambda effects: size
 
 
-def _tangential(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+def _tangential(eff, s, k, c0, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
     hook = spec_of(eff).tangential_force
     if hook is None:
         return 0.0, 0.0, 0.0, False
-    return hook(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance)
+    return hook(eff, s, k, c0, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance)
 
 
-@overload(_tangential)
-def _ov_tangential(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+# inlined into the caller's loop (numba IR), so that the frictional block vectorises
+@overload(_tangential, inline="always")
+def _ov_tangential(eff, s, k, c0, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
     spec = _spec_of_type(eff)
     if spec is None:
         return None
     if spec.tangential_force is None:
-        return lambda eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance: (
+        return lambda eff, s, k, c0, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance: (
             0.0, 0.0, 0.0, False)
     return spec.tangential_force
 
 
-def apply_tangential_forces(effects, s, k, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
-    """Sum of the effects' tangential forces on i at contact k, and whether any slides.
+def apply_tangential_forces(effects, s, k, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt,
+                            advance):
+    """Sum of the effects' tangential forces on i at listed pair k, and whether any slides.
 
-    Each effect reads its own columns of the per-contact state ``s`` (offsets in the
-    order of the tuple)."""
+    Each effect reads its own rows of the per-contact state ``s`` (K, len(idx)) (offsets
+    in the order of the tuple); ``touching`` False: no force, state kept."""
     ftx = fty = ftz = 0.0
     sliding = False
     c0 = 0
     for eff in effects:
-        gx, gy, gz, g_sl = _tangential(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt,
-                                       advance)
+        gx, gy, gz, g_sl = _tangential(eff, s, k, c0, touching, nx, ny, nz, ux, uy, uz, fn,
+                                       kn, dt, advance)
         ftx += gx
         fty += gy
         ftz += gz
-        sliding = sliding or g_sl
+        sliding = sliding | g_sl
         c0 += _state_size(eff)
     return ftx, fty, ftz, sliding
 
 
-@overload(apply_tangential_forces)
-def _ov_apply_tangential_forces(effects, s, k, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+@overload(apply_tangential_forces, inline="always")
+def _ov_apply_tangential_forces(effects, s, k, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt,
+                                advance):
     if not isinstance(effects, types.BaseTuple):
         return None
-
-    def impl(effects, s, k, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
-        ftx = 0.0
-        fty = 0.0
-        ftz = 0.0
-        sliding = False
-        c0 = 0
-        for eff in literal_unroll(effects):
-            gx, gy, gz, g_sl = _tangential(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn,
-                                           dt, advance)
-            ftx += gx
-            fty += gy
-            ftz += gz
-            sliding = sliding or g_sl
-            c0 += _state_size(eff)
-        return ftx, fty, ftz, sliding
-
-    return impl
+    # One statement per effect with its state offset as a constant (literal_unroll
+    # cannot be inlined): the whole sum is inlined into the caller's loop.
+    args = "s, k, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance"
+    lines = [f"def impl(effects, {args}):", "    ftx = 0.0", "    fty = 0.0", "    ftz = 0.0",
+             "    sliding = False"]
+    c0 = 0
+    for q, ty in enumerate(effects):
+        spec = _spec_of_type(ty)
+        lines += [f"    gx, gy, gz, g_sl = _tangential(effects[{q}], s, k, {c0}, touching, nx, ny,"
+                  " nz, ux, uy, uz, fn, kn, dt, advance)",
+                  "    ftx += gx", "    fty += gy", "    ftz += gz", "    sliding = sliding | g_sl"]
+        c0 += int(spec.pair_state) if spec is not None else 0
+    lines.append("    return ftx, fty, ftz, sliding")
+    scope = {"_tangential": _tangential}
+    exec("\n".join(lines), scope)
+    return scope["impl"]
 
 
 # Built-in effects register themselves on import; a new effect adds one line here.

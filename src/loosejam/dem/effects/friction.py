@@ -67,32 +67,37 @@ def from_config(config: Mapping[str, Any]) -> Friction:
     return Friction(mu, ratio, gamma_t)
 
 
-def tangential_force(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
-    """Tangential force on i of contact k (the module docstring's model); updates the
-    spring s[k, c0:c0+3] when ``advance``. Returns (F_t, sliding)."""
-    xx = s[k, c0]
-    xy = s[k, c0 + 1]
-    xz = s[k, c0 + 2]
+def tangential_force(eff, s, k, c0, touching, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance):
+    """Tangential force on i of listed pair k (the module docstring's model) and whether
+    it slides; when ``advance`` and ``touching`` the spring s[c0:c0+3, k] is updated.
+
+    Branch-free (selects, no ``if``), so that the kernel's loop over a block of pairs
+    vectorises: it is evaluated for every listed pair, and a pair not ``touching``
+    gets (0, 0, 0, False) and keeps its spring. Divisions by zero there (no contact,
+    or a spring along n) give inf or nan in lanes that the selects discard.
+    """
+    sx = s[c0, k]
+    sy = s[c0 + 1, k]
+    sz = s[c0 + 2, k]
     un = ux * nx + uy * ny + uz * nz
     utx = ux - un * nx
     uty = uy - un * ny
     utz = uz - un * nz
-    old2 = xx * xx + xy * xy + xz * xz
-    if old2 > 0.0:
-        xn = xx * nx + xy * ny + xz * nz
-        xx -= xn * nx
-        xy -= xn * ny
-        xz -= xn * nz
-        new2 = xx * xx + xy * xy + xz * xz
-        # a spring along n has no tangential part left: nothing to rescale
-        scale = np.sqrt(old2 / new2) if new2 > 0.0 else 0.0
-        xx *= scale
-        xy *= scale
-        xz *= scale
-    if advance:
-        xx += utx * dt
-        xy += uty * dt
-        xz += utz * dt
+    old2 = sx * sx + sy * sy + sz * sz
+    xn = sx * nx + sy * ny + sz * nz
+    px = sx - xn * nx
+    py = sy - xn * ny
+    pz = sz - xn * nz
+    new2 = px * px + py * py + pz * pz
+    # a spring along n has no tangential part left: nothing to rescale
+    scale = np.sqrt(old2 / new2) if new2 > 0.0 else 0.0
+    rotate = old2 > 0.0
+    xx = px * scale if rotate else sx
+    xy = py * scale if rotate else sy
+    xz = pz * scale if rotate else sz
+    xx = xx + utx * dt if advance else xx
+    xy = xy + uty * dt if advance else xy
+    xz = xz + utz * dt if advance else xz
     kt = eff.stiffness_ratio * kn
     g = eff.gamma_t
     ftx = -kt * xx - g * utx
@@ -100,21 +105,21 @@ def tangential_force(eff, s, k, c0, nx, ny, nz, ux, uy, uz, fn, kn, dt, advance)
     ftz = -kt * xz - g * utz
     ft2 = ftx * ftx + fty * fty + ftz * ftz
     limit = eff.mu * fn
-    sliding = ft2 > limit * limit
-    if sliding:
-        c = limit / np.sqrt(ft2)
-        ftx *= c
-        fty *= c
-        ftz *= c
-        inv_kt = 1.0 / kt
-        xx = -(ftx + g * utx) * inv_kt
-        xy = -(fty + g * uty) * inv_kt
-        xz = -(ftz + g * utz) * inv_kt
-    if advance:
-        s[k, c0] = xx
-        s[k, c0 + 1] = xy
-        s[k, c0 + 2] = xz
-    return ftx, fty, ftz, sliding
+    sliding = touching & (ft2 > limit * limit)
+    c = limit / np.sqrt(ft2)
+    inv_kt = 1.0 / kt
+    ftx = ftx * c if sliding else ftx
+    fty = fty * c if sliding else fty
+    ftz = ftz * c if sliding else ftz
+    xx = -(ftx + g * utx) * inv_kt if sliding else xx
+    xy = -(fty + g * uty) * inv_kt if sliding else xy
+    xz = -(ftz + g * utz) * inv_kt if sliding else xz
+    keep = advance & touching
+    s[c0, k] = xx if keep else sx
+    s[c0 + 1, k] = xy if keep else sy
+    s[c0 + 2, k] = xz if keep else sz
+    return (ftx if touching else 0.0), (fty if touching else 0.0), \
+        (ftz if touching else 0.0), sliding
 
 
 register_effect(
