@@ -14,17 +14,6 @@ PACKAGE = Path(loosejam.__file__).resolve().parent
 MAX_PARAMETERS = 10
 #: decorators of numba kernels, whose flat argument lists are what numba compiles.
 NUMBA_DECORATORS = {"njit", "jit"}
-#: import edges (importer, imported) on circles in files the integrator rewrites into the
-#: ``loosejam.workflow`` package (archive.py, workflow.py, workflow_polydisperse.py;
-#: issue 33, item 3). The cycle test ignores exactly these edges and fails once one no
-#: longer closes a circle; the integrator empties this set. (None found on this branch.)
-KNOWN_CYCLE_EDGES_IN_INTEGRATOR_FILES: frozenset[tuple[str, str]] = frozenset()
-#: the same for dem/, which another engineer owns: the effects registry lives in the
-#: package ``__init__``, which imports its built-in effect, which imports the registry.
-KNOWN_CYCLE_EDGES_IN_DEM_FILES: frozenset[tuple[str, str]] = frozenset({
-    ("loosejam.dem.effects.viscous_damping", "loosejam.dem.effects"),
-})
-KNOWN_CYCLE_EDGES = KNOWN_CYCLE_EDGES_IN_INTEGRATOR_FILES | KNOWN_CYCLE_EDGES_IN_DEM_FILES
 
 
 def _modules() -> dict[str, Path]:
@@ -154,35 +143,15 @@ def test_import_graph_resolves_relative_function_level_and_reexport_imports():
     graph = import_graph()
     # a relative import at module level, resolved to the submodule it names
     assert "loosejam.jamming.packing" in graph["loosejam.jamming.job"]
-    # an import inside a function counts (the CLI imports the workflow in main())
-    assert "loosejam.workflow" in graph["loosejam.__main__"]
+    # an import inside a function counts (the CLI imports the job function in jam())
+    assert "loosejam.workflow.job" in graph["loosejam.__main__"]
     # `from ..dem import State`: the dem package's __init__, which re-exports its modules
     assert "loosejam.dem" in graph["loosejam.jamming.job"]
     assert "loosejam.dem.fire" in graph["loosejam.dem"]
 
 
-def _reaches(graph: dict[str, set[str]], start: str, goal: str) -> bool:
-    seen, todo = {start}, [start]
-    while todo:
-        for w in graph[todo.pop()]:
-            if w == goal:
-                return True
-            if w not in seen:
-                seen.add(w)
-                todo.append(w)
-    return False
-
-
 def test_no_import_cycle_among_loosejam_modules():
-    graph = import_graph()
-    for importer, imported in sorted(KNOWN_CYCLE_EDGES):
-        # an allow-listed edge that is gone or closes no circle must leave the list
-        assert imported in graph[importer] and _reaches(graph, imported, importer), (
-            f"allow-listed import {importer} -> {imported} closes no circle any more: "
-            "remove it from KNOWN_CYCLE_EDGES_IN_*")
-    pruned = {v: {w for w in targets if (v, w) not in KNOWN_CYCLE_EDGES}
-              for v, targets in graph.items()}
-    left = cycles(pruned)
+    left = cycles(import_graph())
     assert not left, "import cycles: " + "; ".join(" -> ".join(c) for c in left)
 
 
@@ -206,6 +175,23 @@ def _parameter_count(node: ast.FunctionDef, in_class: bool) -> int:
     return len(names)
 
 
+def numba_compiled(tree: ast.Module) -> set[str]:
+    """Names of a module's functions that numba compiles without a jit decorator: the
+    ``@overload`` implementations, the functions they overload (their Python bodies
+    serve NUMBA_DISABLE_JIT=1 runs) and the effect hooks passed to ``EffectSpec``,
+    which the kernels inline: numba kernel code, whose flat arguments are by design."""
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.FunctionDef):
+            for dec in node.decorator_list:
+                if isinstance(dec, ast.Call) and _decorator_names(node) & {"overload"}:
+                    names.add(node.name)
+                    names.update(a.id for a in dec.args[:1] if isinstance(a, ast.Name))
+        if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "EffectSpec":
+            names.update(k.value.id for k in node.keywords if isinstance(k.value, ast.Name))
+    return names
+
+
 def long_signatures() -> list[str]:
     """``module:function (n parameters)`` for every function outside numba kernels with
     more than MAX_PARAMETERS parameters (``self``/``cls`` not counted)."""
@@ -214,10 +200,11 @@ def long_signatures() -> list[str]:
         tree = ast.parse(path.read_text(), str(path))
         class_bodies = {id(stmt) for node in ast.walk(tree) if isinstance(node, ast.ClassDef)
                         for stmt in node.body}
+        compiled = numba_compiled(tree)
         for node in ast.walk(tree):
             if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                 continue
-            if _decorator_names(node) & NUMBA_DECORATORS:
+            if _decorator_names(node) & NUMBA_DECORATORS or node.name in compiled:
                 continue
             n = _parameter_count(node, id(node) in class_bodies)
             if n > MAX_PARAMETERS:
@@ -235,6 +222,9 @@ def test_parameter_counter_skips_self_and_numba_kernels():
     assert _parameter_count(cls.body[0], in_class=True) == 2
     assert _decorator_names(kernel) == {"njit"}
     assert _parameter_count(plain, in_class=False) == 4
+    hooks = ast.parse("@overload(f, inline='always')\ndef ov(a): pass\n"
+                      "register_effect(EffectSpec(name='x', pair_force=hook))\n")
+    assert numba_compiled(hooks) == {"ov", "f", "hook"}
 
 
 def test_no_function_takes_more_than_ten_parameters():

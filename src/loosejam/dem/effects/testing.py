@@ -15,7 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from loosejam.dem.effects import EffectSpec, register_effect
+from loosejam.dem.effects.registry import EffectSpec, register_effect
 
 
 class ConstantPush(NamedTuple):
