@@ -30,6 +30,12 @@ COMMANDS = [
                ">= phi_start")),
     ("docs/pipeline.md", "compliance-checker --test=cf:1.8 results/phi_rcp.nc",
      "All tests passed!"),
+    ("README.md", "loosejam jam --size-ratio 0.9 --x-small 0.1 --seed 1 --n 64 --out s.nc",
+     re.escape("[jam] Rr=0.9000 Xs=0.1000 seed=1 N=64: ok phi_J=0.6479193 +- 4.7e-07 "
+               "cpu=") + r"\d+\.\ds " + re.escape("evals=6066 capped=0")),
+    ("docs/pipeline.md", "loosejam archive verify --n 0",
+     r"archive verify: 0 re-jammed bit for bit identical \(\) in \d+ s; ledger chain ok; "
+     r"(\d+) of \1 needed packings archived, 0 stale, [1-9]\d* ledger entries"),
 ]
 
 
@@ -48,12 +54,14 @@ def test_documented_command_prints_what_its_page_says(tmp_path, page, command, e
     words = shlex.split(command)
     if words[0] == "loosejam":
         words = [sys.executable, "-m", "loosejam", *words[1:]]
-    cwd = tmp_path if "results/" not in command else ROOT
+    # commands that read the committed results or archive run in the repository
+    cwd = ROOT if "results/" in command or " archive " in command else tmp_path
     done = subprocess.run(words, cwd=cwd, capture_output=True, text=True, timeout=300)
     assert re.search(expected, done.stdout + done.stderr), done.stdout + done.stderr
 
 
-HELP = [["jam"], ["warm"], ["archive", "verify"], ["archive", "prune"], ["bench", "jam"],
+HELP = [["jam"], ["warm"], ["archive", "verify"], ["archive", "migrate"], ["archive", "prune"],
+        ["bench", "jam"],
         ["bench", "md"], ["bench", "dem"], ["bench", "theory"]]
 
 
