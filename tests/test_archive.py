@@ -70,6 +70,9 @@ def test_source_part_ignores_comments_docstrings_and_code_outside_the_engine(tmp
 @pytest.mark.parametrize("file, old, new, entry", [
     ("dem/forces.py", "R_FLOOR = 1e-150", "R_FLOOR = 1e-140", "dem/forces.py"),
     ("dem/laws.py", "import numpy as np", "import numpy as np\nX = 2", "dem/laws.py"),
+    # an effect reached only through its package's registration import
+    ("dem/effects/viscous_damping.py", "import numpy as np", "import numpy as np\nX = 4",
+     "dem/effects/viscous_damping.py"),
     ("jamming/protocols/extrapolate.py", "for _attempt in range(7):",
      "for _attempt in range(8):", "jamming/protocols/extrapolate.py"),
     ("analysis/order.py", "import numpy as np", "import numpy as np\nX = 3", "analysis/order.py"),
@@ -95,7 +98,8 @@ def test_source_part_changes_with_the_engine_and_only_there(tmp_path, file, old,
 def test_closure_holds_the_engine_not_benchmarks_figures_or_theory():
     names = set(archive.source_digests())
     for needed in ("dem/forces.py", "dem/fire.py", "dem/neighbours.py", "dem/laws.py",
-                   "dem/effects/__init__.py", "jamming/protocols/driver.py", "jamming/packing.py",
+                   "dem/effects/registry.py", "dem/effects/viscous_damping.py",
+                   "dem/effects/friction.py", "jamming/protocols/driver.py", "jamming/packing.py",
                    "jamming/job.py", "analysis/observables.py", "analysis/order.py",
                    "io.py:write_dataset", "io.py:VARIABLES", "workflow/job.py:run_job",
                    "jamming/accuracy.py", "jamming/dynamic.py"):

@@ -35,8 +35,10 @@ ARGS = ["--configfile", "tests/config_int.yaml"]
 
 
 def _digests(folder: Path) -> dict[str, tuple[str, int]]:
-    return {p.name: (hashlib.sha256(p.read_bytes()).hexdigest(), p.stat().st_mtime_ns)
-            for p in folder.glob("*.nc")}
+    # keyed <group>/<name>: the archive's packings/<group>/<stem>_<key>.nc
+    return {f"{p.parent.name}/{p.name}": (hashlib.sha256(p.read_bytes()).hexdigest(),
+                                          p.stat().st_mtime_ns)
+            for p in folder.glob("*/*.nc")}
 
 
 def _incomplete(workdir: Path) -> set[str]:
@@ -72,8 +74,8 @@ def stopped(tmp_path_factory):
             start_new_session=True, preexec_fn=start)
         deadline = time.monotonic() + 300
         while time.monotonic() < deadline:  # 2 packings done, 1 job inside its kernels
-            done = {p.stem for p in packings.glob("*.nc")}
-            busy = [log for log in logs.glob("*.log") if log.stem not in done
+            done = {p.stem for p in packings.glob("*/*.nc")}
+            busy = [log for log in logs.glob("*/*.log") if log.stem not in done
                     and "] start" in log.read_text()] if logs.exists() else []
             if len(done) >= 2 and busy:
                 break
@@ -94,16 +96,16 @@ def test_ctrl_c_stops_the_run_quickly_and_leaves_only_whole_packings(stopped):
     assert returncode != 0 and took < 30, (returncode, took)
     assert "Segmentation fault" not in output and "Traceback" not in output
     assert 2 <= len(finished) < 9
-    assert [p.name for p in packings.iterdir() if not p.name.endswith(".nc")] == []  # no scratch
+    assert [p.name for p in packings.glob("*/*") if not p.name.endswith(".nc")] == []  # no scratch
     # Every file there is a complete packing, and none is marked incomplete: a job that
     # finished during the shutdown unmarked its own output (loosejam.interrupt).
     assert not {f"results_int/packings/{name}" for name in finished} & _incomplete(workdir)
-    stopped_logs = [p for p in (workdir / "results_int/logs/jam").glob("*.log")
+    stopped_logs = [p for p in (workdir / "results_int/logs/jam").glob("*/*.log")
                     if "interrupted by SIGINT" in p.read_text()]
     assert stopped_logs, "no running job was stopped"
     for log in stopped_logs:
         assert log.read_text().splitlines()[-1].startswith("jam: interrupted by SIGINT: stopped")
-        assert not (packings / (log.stem + ".nc")).exists()
+        assert not (packings / log.parent.name / (log.stem + ".nc")).exists()
     for name in finished:
         assert _mode(packings / name) == 0o644  # umask 022
 

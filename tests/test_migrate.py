@@ -41,6 +41,10 @@ TINY = {
                               "knob": "pressure_floor", "levels": [1.0e-4, 1.0e-5],
                               "n_particles": [N], "seeds": [1, 2]}],
                  "strategy": {"method": "extrapolate", "level": 1}},
+    "finite_size": {"points": [{"size_ratio": 1.0, "x_small": 0.0},
+                               {"size_ratio": 0.9, "x_small": 0.1}],
+                    "sizes": [{"n_particles": 24, "n_seeds": 2}, {"n_particles": N, "n_seeds": 2},
+                              {"n_particles": 48, "n_seeds": 2}]},
 }
 
 
@@ -117,7 +121,8 @@ def test_a_bit_identical_refactor_migrates_and_verify_checks_the_ledger(tmp_path
     # extrapolate and paper_z6 mono/binary, polydisperse mono/polydisperse, accuracy
     # mono/binary
     strata = {tuple(r["stratum"]) for r in entry["rejammed"]}
-    assert {s[0] for s in strata} == {"grid", "robustness", "polydisperse", "accuracy"}
+    assert {s[0] for s in strata} == {"grid", "robustness", "polydisperse", "accuracy",
+                                      "finite_size"}
     assert all(r["result"] == "bit for bit" for r in entry["rejammed"])
     # files renamed, content untouched (each keeps its bytes, only names changed)
     after = _files(work)

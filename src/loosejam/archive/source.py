@@ -152,7 +152,12 @@ def _module_closure(pkg: _Package, start: list[tuple[str, set | None]]) -> set[s
             for stmt in pkg.tree(module).body:
                 if isinstance(stmt, ast.ImportFrom):
                     for alias in stmt.names:
-                        if (alias.asname or alias.name) in names and \
+                        # a submodule the hub imports as a module runs whenever the hub
+                        # does (the effects' and protocols' registration lines): always
+                        # followed; re-exported names only when asked for
+                        target = pkg.resolve(module, stmt)
+                        side_effect = pkg.file(f"{target}.{alias.name}") is not None
+                        if ((alias.asname or alias.name) in names or side_effect) and \
                                 (module, alias.name) not in seen:
                             seen.add((module, alias.name))
                             queue += _imports(pkg, module, [ast.ImportFrom(
