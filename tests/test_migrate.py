@@ -69,24 +69,35 @@ def archive_dir(tmp_path_factory) -> Path:
     return work
 
 
-def _copy(tmp_path: Path, archive_dir: Path, file: str = "", old: str = "",
-          new: str = "") -> Path:
-    """A copy of the archive and of the package, ``file`` edited (old -> new)."""
+@pytest.fixture(scope="module")
+def package_dir(tmp_path_factory) -> Path:
+    """One folder the tests put their edited package copy in, one after another (the
+    file's tests run on one worker): numba's cache is per source path, so kernels of
+    unedited files compile once for the whole file, not once per test."""
+    return tmp_path_factory.mktemp("package")
+
+
+def _copy(tmp_path: Path, archive_dir: Path, package_dir: Path, file: str = "",
+          old: str = "", new: str = "") -> Path:
+    """A copy of the archive, and the package copied to ``package_dir`` (replacing the
+    previous test's) with ``file`` edited (old -> new)."""
     work = tmp_path / "work"
     shutil.copytree(archive_dir, work)
-    shutil.copytree(PACKAGE, work / "src" / "loosejam",
-                    ignore=shutil.ignore_patterns("__pycache__"))
+    target = package_dir / "src" / "loosejam"
+    shutil.rmtree(target, ignore_errors=True)
+    shutil.copytree(PACKAGE, target, ignore=shutil.ignore_patterns("__pycache__"))
     if file:
-        path = work / "src" / "loosejam" / file
+        path = target / file
         text = path.read_text()
         assert old in text, f"{old!r} not in {file}"
         path.write_text(text.replace(old, new, 1))
+    (work / "src").symlink_to(package_dir / "src")
     return work
 
 
 def _loosejam(work: Path, *args: str) -> subprocess.CompletedProcess:
-    env = {**os.environ, "PYTHONPATH": str(work / "src"),
-           "NUMBA_CACHE_DIR": str(work / ".numba_cache")}
+    src = (work / "src").resolve()
+    env = {**os.environ, "PYTHONPATH": str(src), "NUMBA_CACHE_DIR": str(src.parent / "numba")}
     return subprocess.run([sys.executable, "-m", "loosejam", "archive", *args], cwd=work,
                           env=env, capture_output=True, text=True, timeout=900)
 
@@ -101,9 +112,10 @@ def test_comment_and_docstring_edits_are_no_digest_change(tmp_path):
     assert source_digests(copy) == source_digests(PACKAGE)
 
 
-def test_a_bit_identical_refactor_migrates_and_verify_checks_the_ledger(tmp_path, archive_dir):
+def test_a_bit_identical_refactor_migrates_and_verify_checks_the_ledger(tmp_path, archive_dir,
+                                                                       package_dir):
     before = _files(archive_dir)
-    work = _copy(tmp_path, archive_dir, "dem/forces.py",
+    work = _copy(tmp_path, archive_dir, package_dir, "dem/forces.py",
                  "                inv_sig = 1.0 / sig\n"
                  "                e_ij, fn = pair_energy_force(law, 1.0 - r * inv_sig, inv_sig)",
                  "                inv_sigma_ij = 1.0 / sig\n"
@@ -158,8 +170,9 @@ def test_a_bit_identical_refactor_migrates_and_verify_checks_the_ledger(tmp_path
      "            r2 = dz * dz + dy * dy + dx * dx\n            sig = 0.5 * (di"),
 ], ids=["one_ulp_constant", "reordered_sum"])
 def test_a_change_of_the_bits_makes_migrate_refuse_and_change_nothing(tmp_path, archive_dir,
-                                                                      file, old, new):
-    work = _copy(tmp_path, archive_dir, file, old, new)
+                                                                      package_dir, file, old,
+                                                                      new):
+    work = _copy(tmp_path, archive_dir, package_dir, file, old, new)
     before = _files(work)
     done = _loosejam(work, "migrate")
     assert done.returncode == 1, done.stdout + done.stderr[-3000:]
@@ -169,8 +182,8 @@ def test_a_change_of_the_bits_makes_migrate_refuse_and_change_nothing(tmp_path, 
     assert _files(work) == before
 
 
-def test_migrate_with_nothing_to_move_says_so(tmp_path, archive_dir):
-    work = _copy(tmp_path, archive_dir)
+def test_migrate_with_nothing_to_move_says_so(tmp_path, archive_dir, package_dir):
+    work = _copy(tmp_path, archive_dir, package_dir)
     done = _loosejam(work, "migrate")
     assert done.returncode == 0, done.stderr[-2000:]
     assert "nothing to migrate" in done.stdout
