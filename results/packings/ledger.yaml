@@ -116,3 +116,227 @@ entries:
   manifest_sha256: 3ab3355bd50715f9
   previous: null
   digest: 5ee6289f343b4d52
+- entry: 2
+  date: '2026-12-24'
+  commit: b5091246959ee8402f3666741eb24aa8b4f6af40
+  from:
+  - key v1
+  - unkeyed
+  to: 95727e862d0f88de
+  libraries:
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    llvmlite: 0.50.0
+  moved: 399
+  rejammed:
+  - packing: polydisperse_extrapolate/n~5000_gamma~0.05_seed~3_dbd68fab013e.nc
+    studies:
+    - polydisperse
+    stratum:
+    - polydisperse
+    - polydisperse_extrapolate
+    - polydisperse
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 37.7
+    roundoff: []
+    phi_j: 0.6435406402310062
+    content: e5a1e4cde814b323
+  - packing: polydisperse_extrapolate/n~5000_mono~0.0_seed~1_90f249720169.nc
+    studies:
+    - polydisperse
+    stratum:
+    - polydisperse
+    - polydisperse_extrapolate
+    - mono
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 36.8
+    roundoff: []
+    phi_j: 0.6433309317662274
+    content: 31ed8628c8ed78f4
+  - packing: extrapolate/n~5000_Rr~0.95_Xs~0.02_seed~9_69187c4e84db.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - extrapolate
+    - binary
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 12.7
+    roundoff:
+    - q6
+    phi_j: 0.6420838882099303
+    content: 1ae0a4162f60e4e7
+  - packing: extrapolate/n~5000_Rr~0.95_Xs~0.02_seed~4_0cf689841ee6.nc
+    studies:
+    - grid
+    - robustness
+    stratum:
+    - grid
+    - extrapolate
+    - binary
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 15.5
+    roundoff:
+    - q6
+    phi_j: 0.6421891720279371
+    content: 1cc422d1a6bc96ed
+  - packing: extrapolate/n~5000_Rr~1.0_Xs~0.0_seed~7_1afb3e05eff1.nc
+    studies:
+    - robustness
+    - finite_size
+    stratum:
+    - finite_size
+    - extrapolate
+    - mono
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 16.8
+    roundoff:
+    - q6
+    phi_j: 0.6430115259172965
+    content: efb16bcd2bbacdb0
+  - packing: extrapolate/n~5000_Rr~0.9_Xs~0.1_seed~7_b5f470c0ce9e.nc
+    studies:
+    - robustness
+    - finite_size
+    stratum:
+    - finite_size
+    - extrapolate
+    - binary
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 17.9
+    roundoff:
+    - q6
+    phi_j: 0.6432333782275059
+    content: 36eecbd066771656
+  - packing: extrapolate/n~5000_Rr~1.0_Xs~0.0_seed~5_cc8bf32444d1.nc
+    studies:
+    - grid
+    stratum:
+    - grid
+    - extrapolate
+    - mono
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 20.2
+    roundoff:
+    - q6
+    phi_j: 0.6422380440822193
+    content: ffc8992b16d69043
+  - packing: accuracy_bisect/n~500_Rr~1.0_Xs~0.0_seed~1_100d094abc85.nc
+    studies:
+    - accuracy
+    stratum:
+    - accuracy
+    - accuracy_bisect
+    - mono
+    n_particles: 500
+    result: bit for bit
+    cpu_seconds: 25.4
+    roundoff: []
+    phi_j: 0.6294765625000001
+    content: 89d7526f6f6a7b86
+  - packing: accuracy_bisect/n~500_Rr~0.9_Xs~0.1_seed~4_bd9ec0854de0.nc
+    studies:
+    - accuracy
+    stratum:
+    - accuracy
+    - accuracy_bisect
+    - binary
+    n_particles: 500
+    result: bit for bit
+    cpu_seconds: 24.8
+    roundoff: []
+    phi_j: 0.6319921875000003
+    content: f7e3c40b39855bc4
+  - packing: accuracy_extrapolate/n~5000_Rr~1.0_Xs~0.0_seed~1_b35b93ddce16.nc
+    studies:
+    - accuracy
+    stratum:
+    - accuracy
+    - accuracy_extrapolate
+    - mono
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 91.9
+    roundoff: []
+    phi_j: 0.6435945772521903
+    content: bfbc05f5ec345bc2
+  - packing: accuracy_extrapolate/n~5000_Rr~0.9_Xs~0.1_seed~1_d71f94633fe4.nc
+    studies:
+    - accuracy
+    stratum:
+    - accuracy
+    - accuracy_extrapolate
+    - binary
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 95.7
+    roundoff: []
+    phi_j: 0.6433055081604786
+    content: f65bf5460340d174
+  - packing: paper_z6/n~5000_Rr~0.9_Xs~0.1_seed~2_2a20773925d8.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - paper_z6
+    - binary
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 234.0
+    roundoff: []
+    phi_j: 0.6375675227690287
+    content: 164a495fad6add8a
+  - packing: paper_z6/n~5000_Rr~1.0_Xs~0.0_seed~6_383b1fda741d.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - paper_z6
+    - mono
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 304.6
+    roundoff:
+    - q6
+    phi_j: 0.6373976296586139
+    content: 7f149bb882ee054f
+  - packing: paper_md_z6/n~5000_Rr~0.85_Xs~0.05_seed~1_ee5af81e33bd.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - paper_md_z6+paper_md_knee
+    - binary
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 436.1
+    roundoff:
+    - q6
+    phi_j: 0.6361784566210815
+    content: c964cc1b9ce1553b
+  - packing: paper_md_z6/n~5000_Rr~1.0_Xs~0.0_seed~5_f7040d8a1654.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - paper_md_z6+paper_md_knee
+    - mono
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 414.9
+    roundoff:
+    - q6
+    phi_j: 0.635143490392993
+    content: 0638f44d2cec59dd
+  manifest: ledger/0002.tsv
+  manifest_sha256: d5d317813d322eaa
+  previous: 5ee6289f343b4d52
+  digest: 8ebbba06328f541c
