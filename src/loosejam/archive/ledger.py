@@ -2,7 +2,7 @@
 
 ``<output_dir>/packings/ledger.yaml`` (committed, human-readable) lists one entry per
 migration: its number, date, the commit whose code ran it, the engine digests of the
-moved files (``from``: 16-hex digests, or ``key v1`` / ``unkeyed`` for the layouts
+moved files' keys (``from``: 16-hex digests, or ``key v1`` / ``unkeyed`` for the layouts
 before this archive) and the new one (``to``), the library versions, how many
 packings moved, the manifest (``ledger/<NNNN>.tsv``: one row per moved packing file,
 new name, old path, old key, SHA-256 of the file) with its digest, each re-jammed

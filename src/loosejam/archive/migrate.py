@@ -55,6 +55,16 @@ def engine_of(inputs: Mapping[str, Any] | None) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def _key_engines(packings_dir: Path) -> dict[str, str]:
+    """{file below packings/: the engine digest of the key in its name} for the files an
+    earlier ledger entry moved (their recorded key is the older code's)."""
+    from .ledger import moved_files, read_ledger
+
+    entries = read_ledger(packings_dir)
+    return {name: entries[number - 1]["to"]
+            for name, (number, _) in moved_files(packings_dir, entries).items()}
+
+
 def _same_knobs(old: Mapping[str, Any], new: Mapping[str, Any]) -> bool:
     return all(old[k] == new[k] for k in set(old) & set(new))
 
@@ -278,8 +288,10 @@ def migrate(config: Mapping[str, Any], jobs: int = 1, dry_run: bool = False,
                             "roundoff": sorted({d.split()[0] for d in found}),
                             "phi_j": _phi_j(fresh[0]), "content": content_digest(fresh[0])})
     manifest, sources = [], set()
+    previous = _key_engines(output_dir / "packings")
     for path, packing in pending.items():
-        sources.add(engine_of(recorded_inputs(old[path][0])))
+        name = f"{old[path][0].parent.name}/{old[path][0].name}"
+        sources.add(previous.get(name) or engine_of(recorded_inputs(old[path][0])))
         for src, dst in zip(old[path], packing.paths, strict=True):
             manifest.append({"new": f"{dst.parent.name}/{dst.name}",
                              "old": src.relative_to(output_dir).as_posix(),
