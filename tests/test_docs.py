@@ -41,6 +41,8 @@ GENERATED = (
     "results/polydisperse_theory.nc",
     "figures/robustness.*",
     "figures/polydisperse.*",
+    "results/finite_size.nc",  # snakemake finite_size (rules/finite_size.smk)
+    "figures/finite_size.*",
 )
 
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
