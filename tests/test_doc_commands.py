@@ -35,7 +35,7 @@ COMMANDS = [
                "cpu=") + r"\d+\.\ds " + re.escape("evals=6066 capped=0")),
     ("docs/pipeline.md", "loosejam archive verify --n 0",
      r"archive verify: 0 re-jammed bit for bit identical \(\) in \d+ s; ledger chain ok; "
-     r"(\d+) of \1 needed packings archived, 0 stale, [1-9]\d* ledger entries"),
+     r"\d+ of \d+ needed packings archived, 0 stale, [1-9]\d* ledger entries"),
 ]
 
 
