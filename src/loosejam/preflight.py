@@ -8,8 +8,8 @@ here, by ``loosejam jam`` and by the Snakefile, before the first packing starts:
   fraction a protocol reaches (the minimum-image convention, ``dem.state``): at
   phi = 0.74 (0.75 for the damped compressions) a mono packing needs N >= 12,
   fewer large spheres need more (``min_particles``);
-* N must fit in memory (``memory_bytes``: measured 292 MB at N = 200, 300 MB at
-  N = 5000; estimated generously as 300 MB + 4 kB per sphere);
+* N must fit in memory (``memory_bytes``: 300 MB + 4 kB per sphere, a generous bound;
+  the measurements behind it are in docs/pipeline.md, "Stopping a run");
 * a composition must not round to another kind of packing: X_s = 0.001 at N = 64
   is no small sphere (``loosejam.analysis.composition``: n_small = floor(X_s N + 1/2));
 * an output path must be writable (its folder exists and accepts a new file);

@@ -69,8 +69,8 @@ def inverse_masses(d, density, inv_m, inv_i):
         inv_i[i] = 10.0 / (m * d[i] * d[i])
 
 
-# Pairs per block of the frictional pass (its 19 buffers, 300 kB, stay in L2). Measured
-# on the bench's frictional line: 256 pairs cost 13 % more per step, 1024 3 %, 4096 3 %.
+# Pairs per block of the frictional pass: its 19 buffers (300 kB) stay in L2; the block
+# sizes measured are in docs/dem.md ("Friction, against LAMMPS").
 CONTACT_BLOCK = 2048
 # Rows of the frictional pass's work array (see contact_pass).
 CONTACT_ROWS = 19
