@@ -266,3 +266,4 @@ rule accuracy_figure:
 include: "rules/polydisperse.smk"
 include: "rules/robustness.smk"
 include: "rules/finite_size.smk"
+include: "rules/friction.smk"

@@ -75,3 +75,19 @@ finite_size:           # snakemake --cores 2 finite_size (not in all): phi_J fro
     - {n_particles: 10000, n_seeds: 6}
     - {n_particles: 20000, n_seeds: 6}
     - {n_particles: 50000, n_seeds: 4}
+
+friction:              # snakemake --cores 2 friction (not in all): phi_J(mu) and Delta of frictional spheres
+  n_particles: 5000
+  mono_mu: [0.0, 0.001, 0.01, 0.1, 0.2, 0.5, 1.0, 10.0]   # Silbert (2010), Table I
+  mono_seeds: [1, 2, 3, 4, 5]
+  points:              # the mono reference first
+    - {size_ratio: 1.0, x_small: 0.0}
+    - {size_ratio: 0.9, x_small: 0.1}
+    - {size_ratio: 0.95, x_small: 0.02}
+  delta_mu: [0.1, 1.0]
+  delta_seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+  variants:            # the protocol's own parameters, on mono at variant_mu (docs/jamming.md)
+    half_rate: {friction_rate: 5.0e-6}
+    double_damping: {friction_gamma: 0.4}
+  variant_mu: [0.1, 1.0]
+  protocol_settings: {}

@@ -43,6 +43,8 @@ GENERATED = (
     "figures/polydisperse.*",
     "results/finite_size.nc",  # snakemake finite_size (rules/finite_size.smk)
     "figures/finite_size.*",
+    "results/friction.nc",  # snakemake friction (rules/friction.smk)
+    "figures/friction.*",
 )
 
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")

@@ -48,7 +48,8 @@ _BOOKKEEPING = {"__post_init__", "with_", "knobs", "fields_read", "unread", "__e
 
 
 def test_registry_order_is_the_protocol_list():
-    assert PROTOCOLS == ("extrapolate", "bisect", "paper_z6", "paper_md_z6", "paper_md_knee")
+    assert PROTOCOLS == ("extrapolate", "bisect", "paper_z6", "paper_md_z6", "paper_md_knee",
+                         "friction")
     assert driver_module.registered_protocols() == PROTOCOLS
 
 

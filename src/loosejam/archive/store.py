@@ -29,7 +29,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ..workflow import accuracy, finite_size, grid, polydisperse, robustness
+from ..workflow import accuracy, finite_size, friction, grid, polydisperse, robustness
 from ..workflow.job import Job
 from .source import library_versions, source_digests
 
@@ -39,7 +39,7 @@ KEY_CHARS = 12
 #: every study whose packings are archived: name -> jobs(config).
 STUDIES = {"grid": grid.jobs, "robustness": robustness.jobs,
            "polydisperse": polydisperse.jobs, "accuracy": accuracy.jobs,
-           "finite_size": finite_size.jobs}
+           "finite_size": finite_size.jobs, "friction": friction.jobs}
 
 
 class ArchiveError(RuntimeError):

@@ -164,9 +164,7 @@ def _run_rigid(state: State, scene: Scene, cache, rebuild_first: bool, n_steps: 
     else:
         w = np.zeros((state.n, 3))
     size = scene.pair_state_size
-    carry = state.pair_state
-    if carry is None or carry.values.shape[1] != size:
-        carry = PairState(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, size)))
+    carry = PairState.carried(state, size)
     f = np.zeros((state.n, 3))
     t = np.zeros((state.n, 3))
     stress = np.zeros((3, 3))

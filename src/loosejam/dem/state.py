@@ -37,6 +37,15 @@ class PairState(NamedTuple):
     j: np.ndarray
     values: np.ndarray
 
+    @classmethod
+    def carried(cls, state: State, size: int) -> PairState:
+        """``state.pair_state`` if it holds ``size`` doubles per contact, else an empty
+        record of that width (a scene whose effects keep no or other state)."""
+        carry = state.pair_state
+        if carry is None or carry.values.shape[1] != size:
+            return cls(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, size)))
+        return carry
+
 
 def as_box(box: Any) -> np.ndarray:
     """Return the box sides as a float64 array of shape (3,).

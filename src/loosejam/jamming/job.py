@@ -113,6 +113,7 @@ def jam_dataset(result: JamResult, save_positions: bool = False) -> xr.Dataset:
         "n_small": result.comp.n_small,
         "status": STATUS_FLAGS[out.status],
     }
+    values.update(out.observables)
     # realised size distribution (scale free): s.d./mean and skewness of the diameters
     _, delta, skew = size_statistics(out.state.diameters)
     values["realised_polydispersity"], values["realised_skewness"] = delta, skew

@@ -73,9 +73,9 @@ properties:
         enum: [hertz, harmonic]
         default: hertz
       protocol:
-        description: extrapolate (default), bisect (O'Hern reference), paper_z6 (the paper's Z = 6 rule, minimised), paper_md_z6 or paper_md_knee (the paper's rule as a damped compression).
+        description: extrapolate (default), bisect (O'Hern reference), paper_z6 (the paper's Z = 6 rule, minimised), paper_md_z6 or paper_md_knee (the paper's rule as a damped compression), friction (frictional spheres, friction_mu).
         type: string
-        enum: [extrapolate, bisect, paper_z6, paper_md_z6, paper_md_knee]
+        enum: [extrapolate, bisect, paper_z6, paper_md_z6, paper_md_knee, friction]
         default: extrapolate
       protocol_settings:
         description: >
@@ -170,6 +170,28 @@ properties:
                                below this fraction of its peak"}
           md_phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.75,
                        description: "paper_md_*: the compression gives up here"}
+          friction_mu: {type: number, minimum: 0, default: 0.5,
+                        description: "friction: the Coulomb coefficient mu of every contact (0: no friction effect)"}
+          friction_stiffness_ratio: {type: number, exclusiveMinimum: 0, default: 0.2857142857142857,
+                                     description: "friction: k_t / (dF_n/d overlap), 2/7 as Silbert et al. (2001, 2010)"}
+          friction_phi_start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5,
+                               description: "friction: the minimised start is shrunk to this fraction before the damped compression (below phi_c(mu = 10) ~ 0.544)"}
+          friction_rate: {type: number, exclusiveMinimum: 0, default: 1.0e-5,
+                          description: "friction: diameter growth rate d ln d / dt of the damped compression, in 1/t0"}
+          friction_dt: {type: number, exclusiveMinimum: 0, default: 0.5,
+                        description: "friction: time step of the damped compression, in t0"}
+          friction_gamma: {type: number, minimum: 0, default: 0.2,
+                           description: "friction: viscous damping of the compression, on v (m/t0) and w (m d_l^2/t0)"}
+          friction_probe_dphi: {type: number, exclusiveMinimum: 0, default: 0.002,
+                                description: "friction: a relaxed copy of the compressed state is probed every this much of phi"}
+          friction_bisect_tol: {type: number, exclusiveMinimum: 0, default: 2.0e-5,
+                                description: "friction: the compression's onset of stable probes is bisected to this width of phi"}
+          friction_force_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-4,
+                               description: "friction: a relaxed state is stable when max |F_i| and max |T_i| / d_i are below this times the mean normal contact force"}
+          friction_ke_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-8,
+                            description: "friction: ... and its kinetic energy (translation and rotation) below this times its contact energy"}
+          friction_phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.7,
+                             description: "friction: the compression gives up here (not converged)"}
           adaptive_dt: {type: boolean, default: true,
                         description: "FIRE time step scaled to the contact stiffness (unless fire.dt_start is set)"}
           dt_factor: {type: number, exclusiveMinimum: 0, default: 0.025,
@@ -311,7 +333,7 @@ properties:
             name: {type: string, pattern: "^[A-Za-z0-9_-]+$",
                    description: "Label of the method (a file-name-safe word)"}
             protocol: {type: string, enum: [extrapolate, bisect, paper_z6, paper_md_z6,
-                                                 paper_md_knee]}
+                                                 paper_md_knee, friction]}
             knob: {type: string, description: "The protocol setting varied"}
             levels: {type: array, minItems: 2, items: {type: number},
                      description: "Values of the knob, loosest first; the last is the reference"}
@@ -460,7 +482,7 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: string, enum: [extrapolate, bisect, paper_z6, paper_md_z6,
-                                     paper_md_knee]}
+                                     paper_md_knee, friction]}
         default: [extrapolate, paper_z6, paper_md_z6, paper_md_knee]
       protocol_settings:
         description: >
@@ -517,6 +539,85 @@ properties:
           - {n_particles: 10000, n_seeds: 6}
           - {n_particles: 20000, n_seeds: 6}
           - {n_particles: 50000, n_seeds: 4}
+  friction:
+    description: >
+      The friction study (snakemake --cores 2 friction, not part of all): phi_J and
+      z_J of mono spheres against the friction coefficient mu (Silbert 2010), and
+      Delta of near-mono binary points against mono at a few mu, paired by seed, all
+      under the protocol friction (results/friction.nc, figures/friction.pdf/.png).
+      Packings are the archive's.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_particles: {type: integer, minimum: 16, maximum: 1000000, default: 5000,
+                    description: N spheres per packing}
+      mono_mu:
+        description: Friction coefficients of the mono curve phi_J(mu), z_J(mu).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+        default: [0.0, 0.001, 0.01, 0.1, 0.2, 0.5, 1.0, 10.0]
+      mono_seeds:
+        description: Seeds of the mono curve.
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [1, 2, 3, 4, 5]
+      points:
+        description: >
+          Compositions of the Delta comparison, the mono reference first (Delta is
+          relative to it, paired by seed).
+        type: array
+        minItems: 2
+        items:
+          type: object
+          additionalProperties: false
+          required: [size_ratio, x_small]
+          properties:
+            size_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
+            x_small: {type: number, minimum: 0, maximum: 1}
+        default:
+          - {size_ratio: 1.0, x_small: 0.0}
+          - {size_ratio: 0.9, x_small: 0.1}
+          - {size_ratio: 0.95, x_small: 0.02}
+      delta_mu:
+        description: Friction coefficients of the Delta comparison.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+        default: [0.1, 1.0]
+      delta_seeds:
+        description: Seeds of the Delta comparison (the same at every point).
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+      variants:
+        description: >
+          Protocol variants measured on mono at the variant_mu (their effect on phi_J
+          against the per-seed scatter): label -> protocol settings over the study's.
+        type: object
+        additionalProperties: {type: object}
+        default:
+          half_rate: {friction_rate: 5.0e-6}
+          double_damping: {friction_gamma: 0.4}
+      variant_mu:
+        type: array
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+        default: [0.1, 1.0]
+        description: Friction coefficients at which the variants run (mono_seeds each).
+      protocol_settings:
+        description: >
+          Settings of the protocol friction for the whole study, over the simulation's
+          protocol_settings (friction_mu is set per packing).
+        type: object
+        default: {}
 $defs:
   scene:
     description: >

@@ -13,6 +13,9 @@ minimised (:func:`run_protocol`). The protocols, one module each:
 * ``paper_md_z6``, ``paper_md_knee`` (:mod:`.paper_md`): the paper's rule as a DEM runs
   it, a damped uniaxial compression stopped at Z = 6 or at the knee of Z(phi); one
   compression gives both.
+* ``friction`` (:mod:`.friction`): frictional spheres (``friction_mu``), a damped
+  compression with friction, then ``extrapolate``'s pressure ladder and fit with each
+  rung relaxed to mechanical stability.
 
 The shared machinery (settings records, the Driver that runs minimisations under a
 budget, the registry) is :mod:`.driver`. A new protocol is one module that declares its
@@ -23,7 +26,7 @@ table of docs/jamming.md list the registered ones (a test ties them together).
 
 # Each module registers its protocol(s) on import; the order here is PROTOCOLS' order.
 # isort: off
-from . import extrapolate, bisect, paper_z6, paper_md  # noqa: F401
+from . import extrapolate, bisect, paper_z6, paper_md, friction  # noqa: F401
 # isort: on
 from .bisect import BisectSettings
 from .driver import (
@@ -44,6 +47,7 @@ from .driver import (
     settings_for,
 )
 from .extrapolate import PREPARATIONS, ExtrapolateSettings
+from .friction import FrictionSettings
 from .paper_md import MD_PROTOCOLS, PaperMDSettings
 from .paper_z6 import PaperZ6Settings
 
@@ -62,6 +66,7 @@ __all__ = [
     "Driver",
     "DriverSettings",
     "ExtrapolateSettings",
+    "FrictionSettings",
     "NotJammed",
     "Outcome",
     "PaperMDSettings",

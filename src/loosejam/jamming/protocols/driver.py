@@ -268,6 +268,9 @@ class Outcome:
     reason: str = ""
     trace: list[tuple[float, float]] = field(default_factory=list)
     capped_minimisations: int = 0
+    #: observables the protocol measures itself (name -> value), written beside the
+    #: common ones and replacing those of the same name (friction: the rattler rule)
+    observables: dict[str, float] = field(default_factory=dict)
 
 
 class Driver:
