@@ -340,3 +340,241 @@ entries:
   manifest_sha256: d5d317813d322eaa
   previous: 5ee6289f343b4d52
   digest: 8ebbba06328f541c
+- entry: 3
+  date: '2026-12-24'
+  commit: 674e173a1737cfd3d976f57a1014d06eb02ebfd6
+  from:
+  - 95727e862d0f88de
+  to: 7c3136be8874a597
+  libraries:
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    llvmlite: 0.50.0
+  moved: 535
+  rejammed:
+  - packing: polydisperse_extrapolate/n~5000_gamma~0.05_seed~3_444f63dec8f3.nc
+    studies:
+    - polydisperse
+    stratum:
+    - polydisperse
+    - polydisperse_extrapolate
+    - polydisperse
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 50.4
+    roundoff: []
+    phi_j: 0.6435406402310062
+    content: e5a1e4cde814b323
+  - packing: polydisperse_extrapolate/n~5000_mono~0.0_seed~1_82768d0182e8.nc
+    studies:
+    - polydisperse
+    stratum:
+    - polydisperse
+    - polydisperse_extrapolate
+    - mono
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 51.0
+    roundoff: []
+    phi_j: 0.6433309317662274
+    content: 31ed8628c8ed78f4
+  - packing: extrapolate/n~5000_Rr~0.95_Xs~0.02_seed~9_a1bcdb16a445.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - extrapolate
+    - binary
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 16.6
+    roundoff:
+    - q6
+    phi_j: 0.6420838882099303
+    content: 1ae0a4162f60e4e7
+  - packing: extrapolate/n~5000_Rr~0.95_Xs~0.02_seed~4_56cbdc0966ac.nc
+    studies:
+    - grid
+    - robustness
+    stratum:
+    - grid
+    - extrapolate
+    - binary
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 20.6
+    roundoff:
+    - q6
+    phi_j: 0.6421891720279371
+    content: 1cc422d1a6bc96ed
+  - packing: extrapolate/n~5000_Rr~1.0_Xs~0.0_seed~7_184d14076fd4.nc
+    studies:
+    - robustness
+    - finite_size
+    stratum:
+    - robustness
+    - extrapolate
+    - mono
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 23.6
+    roundoff:
+    - q6
+    phi_j: 0.6430115259172965
+    content: efb16bcd2bbacdb0
+  - packing: extrapolate/n~5000_Rr~1.0_Xs~0.0_seed~5_5addec51c33f.nc
+    studies:
+    - grid
+    stratum:
+    - grid
+    - extrapolate
+    - mono
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 28.5
+    roundoff:
+    - q6
+    phi_j: 0.6422380440822193
+    content: ffc8992b16d69043
+  - packing: accuracy_bisect/n~500_Rr~1.0_Xs~0.0_seed~1_f78a5786e964.nc
+    studies:
+    - accuracy
+    stratum:
+    - accuracy
+    - accuracy_bisect
+    - mono
+    n_particles: 500
+    result: bit for bit
+    cpu_seconds: 36.4
+    roundoff: []
+    phi_j: 0.6294765625000001
+    content: 89d7526f6f6a7b86
+  - packing: accuracy_bisect/n~500_Rr~0.9_Xs~0.1_seed~4_863f2219bdbe.nc
+    studies:
+    - accuracy
+    stratum:
+    - accuracy
+    - accuracy_bisect
+    - binary
+    n_particles: 500
+    result: bit for bit
+    cpu_seconds: 33.1
+    roundoff: []
+    phi_j: 0.6319921875000003
+    content: f7e3c40b39855bc4
+  - packing: accuracy_extrapolate/n~5000_Rr~1.0_Xs~0.0_seed~1_c33e22f7d7f8.nc
+    studies:
+    - accuracy
+    stratum:
+    - accuracy
+    - accuracy_extrapolate
+    - mono
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 129.7
+    roundoff: []
+    phi_j: 0.6435945772521903
+    content: bfbc05f5ec345bc2
+  - packing: accuracy_extrapolate/n~5000_Rr~0.9_Xs~0.1_seed~1_06abac2dbb33.nc
+    studies:
+    - accuracy
+    stratum:
+    - accuracy
+    - accuracy_extrapolate
+    - binary
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 129.9
+    roundoff: []
+    phi_j: 0.6433055081604786
+    content: f65bf5460340d174
+  - packing: extrapolate/n~20000_Rr~1.0_Xs~0.0_seed~1_7148c880bae0.nc
+    studies:
+    - finite_size
+    stratum:
+    - finite_size
+    - extrapolate
+    - mono
+    n_particles: 20000
+    result: round-off
+    cpu_seconds: 280.4
+    roundoff:
+    - realised_polydispersity
+    - realised_skewness
+    phi_j: 0.6431733640402274
+    content: f6ac1495568594ea
+  - packing: extrapolate/n~20000_Rr~0.9_Xs~0.1_seed~2_77e5e5ed2da4.nc
+    studies:
+    - finite_size
+    stratum:
+    - finite_size
+    - extrapolate
+    - binary
+    n_particles: 20000
+    result: round-off
+    cpu_seconds: 284.0
+    roundoff:
+    - realised_polydispersity
+    - realised_skewness
+    phi_j: 0.6438558540799503
+    content: dc11eb3bb098a415
+  - packing: paper_z6/n~5000_Rr~0.9_Xs~0.1_seed~2_188561c916d0.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - paper_z6
+    - binary
+    n_particles: 5000
+    result: bit for bit
+    cpu_seconds: 348.7
+    roundoff: []
+    phi_j: 0.6375675227690287
+    content: 164a495fad6add8a
+  - packing: paper_z6/n~5000_Rr~1.0_Xs~0.0_seed~6_c4c1fbb772c4.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - paper_z6
+    - mono
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 474.4
+    roundoff:
+    - q6
+    phi_j: 0.6373976296586139
+    content: 7f149bb882ee054f
+  - packing: paper_md_z6/n~5000_Rr~0.85_Xs~0.05_seed~1_cc670fed3bac.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - paper_md_z6+paper_md_knee
+    - binary
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 683.3
+    roundoff:
+    - q6
+    phi_j: 0.6361784566210815
+    content: c964cc1b9ce1553b
+  - packing: paper_md_z6/n~5000_Rr~1.0_Xs~0.0_seed~5_50b8af3169ca.nc
+    studies:
+    - robustness
+    stratum:
+    - robustness
+    - paper_md_z6+paper_md_knee
+    - mono
+    n_particles: 5000
+    result: round-off
+    cpu_seconds: 681.7
+    roundoff:
+    - q6
+    phi_j: 0.635143490392993
+    content: 0638f44d2cec59dd
+  manifest: ledger/0003.tsv
+  manifest_sha256: 5902d289edd6ca58
+  previous: 8ebbba06328f541c
+  digest: 6310833e6848b38b
