@@ -45,6 +45,13 @@ TINY = {
                                {"size_ratio": 0.9, "x_small": 0.1}],
                     "sizes": [{"n_particles": 24, "n_seeds": 2}, {"n_particles": N, "n_seeds": 2},
                               {"n_particles": 48, "n_seeds": 2}]},
+    # the study's defaults are 110 packings of N = 5000: a tiny one instead
+    "friction": {"n_particles": N, "mono_mu": [0.0, 1.0], "mono_seeds": [1, 2],
+                 "points": [{"size_ratio": 1.0, "x_small": 0.0},
+                            {"size_ratio": 0.9, "x_small": 0.1}],
+                 "delta_mu": [1.0], "delta_seeds": [1, 2],
+                 "variants": {"half_rate": {"friction_rate": 5.0e-5}}, "variant_mu": [1.0],
+                 "protocol_settings": {"friction_rate": 1.0e-4}},
 }
 
 
@@ -134,7 +141,7 @@ def test_a_bit_identical_refactor_migrates_and_verify_checks_the_ledger(tmp_path
     # mono/binary
     strata = {tuple(r["stratum"]) for r in entry["rejammed"]}
     assert {s[0] for s in strata} == {"grid", "robustness", "polydisperse", "accuracy",
-                                      "finite_size"}
+                                      "finite_size", "friction"}
     assert all(r["result"] == "bit for bit" for r in entry["rejammed"])
     # files renamed, content untouched (each keeps its bytes, only names changed)
     after = _files(work)

@@ -80,8 +80,8 @@ def test_engine_package_holds_no_benchmark():
     import pkgutil
 
     names = {m.name for m in pkgutil.iter_modules(loosejam.dem.__path__)}
-    assert names == {"common", "dynamics", "effects", "fire", "forces", "laws", "lbfgs",
-                     "neighbours", "rotation", "scene", "state"}
+    assert names == {"common", "dynamics", "effects", "fire", "forces", "frictional_fire",
+                     "laws", "lbfgs", "neighbours", "rotation", "scene", "state"}
 
 
 def test_lammps_data_file_holds_the_state_with_unit_masses(tmp_path):

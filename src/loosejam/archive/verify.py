@@ -27,14 +27,19 @@ from .store import Packing, archive_status, current_packings, file_cost, recorde
 
 
 def _choose(valid: Sequence[Packing], n: int) -> list[Packing]:
-    """Up to ``n`` packings: one study after another (so n = 4 covers every study), in
-    each study mono and the others alternately, cheapest first."""
+    """Up to ``n`` packings: one study after another, the study with the cheapest
+    packing first (so n = the number of studies covers every study, and a smaller n
+    leaves out the dearest, e.g. friction's minutes per packing), in each study mono
+    and the others alternately, cheapest first."""
+    cost = {p.name: file_cost(p.paths) for p in valid}
     by_study: dict[str, tuple[list[Packing], list[Packing]]] = {}
-    for p in sorted(valid, key=lambda p: (file_cost(p.paths), p.name)):
+    cheapest: dict[str, float] = {}
+    for p in sorted(valid, key=lambda p: (cost[p.name], p.name)):
         mono, other = by_study.setdefault(p.studies[0], ([], []))
         (mono if p.is_mono else other).append(p)
+        cheapest.setdefault(p.studies[0], cost[p.name])
     queues = []
-    for study in sorted(by_study):
+    for study in sorted(by_study, key=lambda s: (cheapest[s], s)):
         mono, other = by_study[study]
         queue = [p for pair in zip(mono, other, strict=False) for p in pair]
         queue += mono[len(other):] + other[len(mono):]
