@@ -44,6 +44,22 @@ def test_large_n_fit_errors_cover_the_truth_at_the_stated_rate():
     assert np.std(pulls) == pytest.approx(1.0, abs=0.2)
 
 
+def test_large_n_fit_reports_an_unconstrained_exponent_as_an_infinite_error():
+    # flat data: a -> 0 leaves omega free; the old inverse of J^T J gave round-off
+    # variances, negative ones on CI's tiny design (sqrt of a negative: a warning)
+    flat = np.full((1, 4), 0.64)
+    fit = fit_large_n(N[:4], flat, np.full_like(flat, 1e-3))
+    assert fit["phi_inf"][0] == pytest.approx(0.64, abs=1e-12)
+    assert fit["a"][0] == pytest.approx(0.0, abs=1e-12)
+    assert fit["omega_err"] == np.inf
+    assert np.all(np.diag(fit["cov"]) >= 0)
+    # two points, one flat: its limit stays determined, Delta's SE follows the limits
+    mean = np.vstack([flat, PHI_INF[1] - A[1] * N[:4] ** (-OMEGA)])
+    fit = fit_large_n(N[:4], mean, np.full_like(mean, 1e-4))
+    assert np.all(np.isfinite(fit["phi_inf_err"])) and fit["omega_err"] < np.inf
+    assert np.isfinite(delta_of_fit(fit, 1)[1])
+
+
 def test_power_fit_recovers_the_scatter_exponent_and_the_paper_n():
     sd = 0.01 * N ** -0.5  # s.d. = 0.01 N^(-1/2): 1.3e-4 at N = (0.01/1.3e-4)^2
     fit = fit_power(N, sd, sd / np.sqrt(2 * 9))

@@ -34,8 +34,9 @@ def fit_large_n(n: np.ndarray, mean: np.ndarray, sem: np.ndarray,
     ``n`` (K,): the sizes; ``mean``, ``sem`` (P, K): mean phi_J and its standard error
     per point and size (NaN: left out). Returns phi_inf, phi_inf_err, a, a_err (P,),
     omega, omega_err, chi2_red (chi^2 per degree of freedom) and cov, the covariance
-    of (phi_inf..., a..., omega). Raises ValueError with fewer data than parameters
-    plus one, or a non-positive standard error.
+    of (phi_inf..., a..., omega). A parameter the data do not constrain (flat data
+    leave omega free) gets an infinite error. Raises ValueError with fewer data than
+    parameters plus one, or a non-positive standard error.
     """
     from scipy.optimize import least_squares
 
@@ -58,19 +59,35 @@ def fit_large_n(n: np.ndarray, mean: np.ndarray, sem: np.ndarray,
     start = np.concatenate([np.nanmax(mean, axis=1), np.ones(points), [omega0]])
     fit = least_squares(residuals, start, method="lm", xtol=1e-15, ftol=1e-15)
     dof = int(use.sum()) - n_params
-    jac = fit.jac
-    cov = np.linalg.pinv(jac.T @ jac)
-    err = np.sqrt(np.diag(cov))
+    cov, err = _covariance(fit.jac)
     q = fit.x
     return {"phi_inf": q[:points], "phi_inf_err": err[:points], "a": q[points:2 * points],
             "a_err": err[points:2 * points], "omega": float(q[-1]), "omega_err": float(err[-1]),
             "chi2_red": float(np.sum(fit.fun ** 2) / dof), "cov": cov}
 
 
+def _covariance(jac: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The parameters' covariance (J^T J)^-1 and standard errors from the SVD of the
+    weighted Jacobian J. Unlike an inverse of J^T J, which squares J's condition number,
+    this keeps every variance >= 0; a parameter with a part in J's numerical null space
+    (a direction the data do not constrain, e.g. omega running off when a and phi_inf
+    trade against each other) gets an infinite error, not a round-off one."""
+    _, s, vt = np.linalg.svd(jac, full_matrices=False)
+    tol = s[0] * max(jac.shape) * np.finfo(float).eps
+    kept = s > tol
+    cov = (vt[kept].T / s[kept] ** 2) @ vt[kept]
+    err = np.sqrt(np.diag(cov))
+    err[np.any(np.abs(vt[~kept]) > 1e-8, axis=0)] = np.inf
+    return cov, err
+
+
 def delta_of_fit(fit: dict, point: int, mono: int = 0) -> tuple[float, float]:
     """Delta_inf = (phi_inf(point) - phi_inf(mono)) / phi_inf(mono) and its SE from the
-    fit's covariance (the shared omega correlates the two limits)."""
+    fit's covariance (the shared omega correlates the two limits); the SE is infinite
+    where either limit's is."""
     b, m = fit["phi_inf"][point], fit["phi_inf"][mono]
+    if not np.all(np.isfinite(fit["phi_inf_err"][[point, mono]])):
+        return float((b - m) / m), math.inf  # a limit the data do not constrain
     grad = np.zeros(fit["cov"].shape[0])
     grad[point], grad[mono] = 1.0 / m, -b / m**2
     return float((b - m) / m), float(math.sqrt(grad @ fit["cov"] @ grad))
