@@ -1,12 +1,16 @@
 """The workflow on a real single-node Slurm (tests/slurm/cluster.sh), as a user runs it.
 
-The module fixture starts the cluster and runs the reduced grid twice through
+The module fixture starts the cluster and runs a slice of the reduced grid (its
+first seed, X_s in {0, 0.1}: two jam jobs) twice through
 ``--executor slurm`` with ``profiles/slurm``, its two SITE values filled in for this
-cluster: first with a fault, jam jobs asking for less memory than Python needs, so
-that SLURM kills them; then, after ``--unlock``, without it. The faulty run submits
-jam jobs one by one: for a group job Snakemake drops the executor's message that
-names the SLURM state. The tests read what each run left in sacct and in
-results_ci/, and compare with the session's local run.
+cluster: first the default target with a fault, jam jobs asking for less memory
+than Python needs, so that SLURM kills them (theory, which needs no packing, still
+completes); then, after ``--unlock``, the dataset results_ci/phi_rcp.nc without the
+fault: the grouped jam jobs and the aggregate (the rules after it are single jobs
+like theory, and each DAG level costs a poll cycle). The faulty run submits jam jobs
+one by one: for a group job Snakemake drops the executor's message that names the
+SLURM state. The tests read what each run left in sacct and in results_ci/, and
+compare with the session's local run.
 Where the platform cannot run Slurm (not root, no apt-get) the tests skip with the
 reason; with LOOSEJAM_REQUIRE_SLURM=1 (set by .ci/run) they fail instead.
 """
@@ -27,15 +31,22 @@ import pytest
 import xarray as xr
 import yaml
 
-from ..workflow_copy import CI, ROOT, job_counts, snakemake, workflow_copy
+from ..workflow_copy import ROOT, job_counts, snakemake, workflow_copy
 
 CLUSTER_SH = Path(__file__).with_name("cluster.sh")
-RUN_LIMIT_S = 600  # a SLURM run of the reduced grid takes ~2 min on an idle 2-core machine
+RUN_LIMIT_S = 600  # a SLURM run of the slice takes ~1 min on an idle 2-core machine
 # On top of the profile: the first status check after 1 s, not 40 (it nearly doubles
-# a short run); 4 submissions at once are plenty for one node.
+# a short run; after each check that finds nothing finished, the plugin waits 10 s
+# longer, whatever --seconds-between-status-checks says); 4 submissions at once are
+# plenty for one node.
 SLURM = ["--jobs", "4", "--slurm-init-seconds-before-status-checks", "1"]
 FAULT = ["--set-resources", "jam:mem_mb=50"]  # a Python process alone needs ~150 MB
-JAM_POINTS = 6  # tests/config_ci.yaml: mono + (0.85, 0.1) + (0.85, 0.5), two seeds
+# tests/config_ci.yaml's first seed and X_s in {0, 0.1}: mono + (0.85, 0.1), the packings
+# of the local run with the same keys (the same positions flags). Each jam job of a
+# group runs after the other (one CPU), ~10 s each with the Snakefile parsed twice.
+SLICE = {"grid": {"x_small": [0.0, 0.1], "seeds": [1]}}
+CI = ["--configfile", "tests/config_ci.yaml", "tests/config_slurm.yaml"]
+JAM_POINTS = 2
 
 
 def _cluster(command: str) -> subprocess.CompletedProcess:
@@ -131,9 +142,9 @@ def _slurm_jobs(run_id: str, since: datetime) -> dict[str, dict]:
     return jobs
 
 
-def _run_on_slurm(workdir: Path, *args: str) -> SlurmRun:
+def _run_on_slurm(workdir: Path, *args: str, targets: tuple[str, ...] = ()) -> SlurmRun:
     since = datetime.now() - timedelta(minutes=1)
-    done = snakemake(workdir, *SLURM, *CI, *args, timeout=RUN_LIMIT_S)
+    done = snakemake(workdir, *targets, *SLURM, *CI, *args, timeout=RUN_LIMIT_S)
     output = done.stdout + done.stderr
     found = re.search(r"SLURM run ID: (\S+)", output)
     assert found, output[-3000:]
@@ -152,6 +163,7 @@ class Runs:
 def runs(cluster, ci_local_run, tmp_path_factory) -> Runs:
     # ci_local_run first: the local run compiles the kernels, so neither run pays it.
     workdir = workflow_copy(tmp_path_factory.mktemp("slurm"))
+    (workdir / "tests" / "config_slurm.yaml").write_text(yaml.safe_dump(SLICE))
     one_by_one = _site_profile(workdir, cluster, "slurm-site-single", grouped=False)
     grouped = _site_profile(workdir, cluster, "slurm-site", grouped=True)
     fault = _run_on_slurm(workdir, *one_by_one, *FAULT)
@@ -159,7 +171,8 @@ def runs(cluster, ci_local_run, tmp_path_factory) -> Runs:
     # A killed run leaves the lock behind (spec pitfall); unlocking is harmless here.
     unlock = snakemake(workdir, "--unlock", *CI)
     assert unlock.returncode == 0, unlock.stderr[-3000:]
-    return Runs(workdir, fault, after_fault, _run_on_slurm(workdir, *grouped))
+    rerun = _run_on_slurm(workdir, *grouped, targets=("results_ci/phi_rcp.nc",))
+    return Runs(workdir, fault, after_fault, rerun)
 
 
 def _jobs_of_rule(run: SlurmRun, rule: str) -> list[dict]:
@@ -191,15 +204,14 @@ def test_the_rerun_completes_without_redoing_finished_jobs(runs):
     assert "results_ci/theory.nc" in runs.after_fault
     assert [j["State"] for j in _jobs_of_rule(runs.fault, "theory")] == ["COMPLETED"]
     assert _jobs_of_rule(rerun, "theory") == []
-    assert job_counts(rerun.output) == {"jam": JAM_POINTS, "aggregate": 1, "valley": 1,
-                                        "pair_correlation": 1, "figures": 1, "all": 1}
+    assert job_counts(rerun.output) == {"jam": JAM_POINTS, "aggregate": 1}
     after = _outputs(runs.workdir)
     for path, stamp in runs.after_fault.items():
         assert after[path] == stamp, f"{path} was redone"
 
 
 def test_every_jam_job_ran_as_a_completed_slurm_job_step_grouped_in_one_submission(runs):
-    (batch,) = _jobs_of_rule(runs.rerun, "jam_batch")  # 6 jam jobs < 20 per group
+    (batch,) = _jobs_of_rule(runs.rerun, "jam_batch")  # 2 jam jobs < 20 per group
     assert batch["State"] == "COMPLETED"
     ran = [re.search(r"--target-jobs jam:(\S+)", step["SubmitLine"])[1]
            for step in batch["steps"] if step["State"] == "COMPLETED"]
@@ -216,10 +228,10 @@ def test_slurm_and_local_runs_give_identical_phi_j(runs, ci_local_run):
     with xr.open_dataset(runs.workdir / "results_ci" / "phi_rcp.nc") as ds:
         slurm = ds.phi_j.load()
     assert slurm.dims == ci_local_run.phi_j.dims
-    for name in slurm.dims:
-        np.testing.assert_array_equal(slurm[name], ci_local_run.phi_j[name])
-    assert int(slurm.notnull().sum()) > 0
-    np.testing.assert_array_equal(slurm.values, ci_local_run.phi_j.values)  # bit for bit
+    assert slurm.seed.values.tolist() == [1] and slurm.Xs.values.tolist() == [0.0, 0.1]
+    local = ci_local_run.phi_j.sel({name: slurm[name] for name in slurm.dims})
+    assert int(slurm.notnull().sum()) == 4  # the mono packing fills X_s = 0 and R_r = 1
+    np.testing.assert_array_equal(slurm.values, local.values)  # bit for bit
 
 
 def test_every_key_of_the_slurm_profile_is_documented():

@@ -28,8 +28,6 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import xarray as xr
-from scipy.ndimage import gaussian_filter1d
-from scipy.signal import find_peaks
 
 from ._checks import as_box, as_count, as_labels, as_pairs, as_positions, as_separations
 
@@ -189,6 +187,11 @@ def peak_positions(
         raise ValueError(f"smoothing must be >= 0, got {smoothing!r}")
     if not min_prominence >= 0.0:
         raise ValueError(f"min_prominence must be >= 0, got {min_prominence!r}")
+    # imported here: scipy.signal costs ~0.5 s to import, and every jam job imports
+    # loosejam.analysis without ever finding peaks
+    from scipy.ndimage import gaussian_filter1d
+    from scipy.signal import find_peaks
+
     curve = gaussian_filter1d(g, smoothing / width, mode="nearest") if smoothing > 0 else g
     index, _ = find_peaks(curve, prominence=min_prominence)
     index = index[r[index] >= r_min][:n_peaks]

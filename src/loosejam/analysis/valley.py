@@ -26,7 +26,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
-from scipy import stats
 
 from .accuracy import PAPER_DEPTH, seeds_for_n_sigma
 from .composition import is_mono_equivalent
@@ -61,6 +60,8 @@ def _welch(sample: np.ndarray, mono: np.ndarray) -> tuple[float, float]:
         return np.nan, np.nan
     if np.var(sample) == 0.0 and np.var(mono) == 0.0:
         return np.nan, np.nan  # no scatter at all: the test is undefined
+    from scipy import stats  # here: ~0.3 s to import, which a jam job need not pay
+
     result = stats.ttest_ind(sample, mono, equal_var=False)
     return float(result.statistic), float(result.pvalue)
 

@@ -23,6 +23,8 @@ the caller passes: one job function, one provenance.
 
 from __future__ import annotations
 
+import copy
+import json
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -84,9 +86,17 @@ def simulation_knobs(protocol: str, law: str, settings: Mapping[str, Any]) -> di
     ``paper_md`` (the damped compression behind both md protocols). Raises ValueError
     for an unknown or invalid setting (naming it).
     """
-    name = MD_OUTPUTS[0] if protocol == "paper_md" else protocol
-    return {"protocol": protocol, "law": law,
-            "protocol_settings": protocol_knobs(name, law, settings)}
+    # Resolving reads the config schema (a YAML parse, ~0.1 s) and a study asks for the
+    # same knobs once per packing: without the memo, parsing the Snakefile took ~10 s.
+    memo = json.dumps([protocol, law, settings], sort_keys=True, default=repr)
+    if memo not in _KNOBS:
+        name = MD_OUTPUTS[0] if protocol == "paper_md" else protocol
+        _KNOBS[memo] = {"protocol": protocol, "law": law,
+                        "protocol_settings": protocol_knobs(name, law, settings)}
+    return copy.deepcopy(_KNOBS[memo])
+
+
+_KNOBS: dict[str, dict[str, Any]] = {}  # simulation_knobs' results by their JSON arguments
 
 
 def _settings(simulation: Mapping[str, Any], protocol: str | None = None) -> DriverSettings:
