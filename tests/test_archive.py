@@ -308,9 +308,10 @@ def _archive_cmd(workdir: Path, *args: str, configs=(TINY,)):
     return _run(workdir, "-m", "loosejam", "archive", *args, *extra)
 
 
-def test_verify_rejams_a_mono_and_a_binary_packing_bit_for_bit(origin, tmp_path):
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_verify_rejams_a_mono_and_a_binary_packing_bit_for_bit(origin, tmp_path, jobs):
     clone = _clone(origin, tmp_path / "clone")
-    done = _archive_cmd(clone, "verify", "--n", "2")
+    done = _archive_cmd(clone, "verify", "--n", "2", "--jobs", jobs)  # the same line
     assert done.returncode == 0, done.stdout + done.stderr[-3000:]
     lines = done.stdout.splitlines()
     assert len(lines) == 1 and "2 re-jammed bit for bit identical" in lines[0]
@@ -330,7 +331,7 @@ def test_verify_names_a_tampered_packing(origin, tmp_path):
     binary = next(p for p in _packings(clone) if "Rr~0.85" in p.name)
     with netCDF4.Dataset(binary, "a") as nc:
         nc["phi_j"][:] = nc["phi_j"][:] + 1e-11  # above the round-off tolerance (1e-12)
-    done = _archive_cmd(clone, "verify", "--n", "2")
+    done = _archive_cmd(clone, "verify", "--n", "2", "--jobs", "2")  # re-jams in a pool
     assert done.returncode == 1
     assert len(done.stdout.splitlines()) == 1
     assert "MISMATCH" in done.stdout and binary.name in done.stdout and "phi_j" in done.stdout
@@ -454,6 +455,7 @@ def test_the_md_cache_key_follows_the_bench_records_code_the_archive_key_does_no
     (["verify", "--n", "-1"], {}, "argument --n: must be >= 0, got -1"),
     (["verify", "--entry", "0"], {}, "argument --entry: must be >= 1, got 0"),
     (["migrate", "--jobs", "0"], {}, "argument --jobs: must be >= 1, got 0"),
+    (["verify", "--jobs", "0"], {}, "argument --jobs: must be >= 1, got 0"),
     (["verify", "--entry", "3"], {}, "--entry must be a ledger entry 1..0, got 3"),
 ])
 def test_archive_commands_reject_bad_input_in_one_line(tmp_path, args, files, message):

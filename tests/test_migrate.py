@@ -130,7 +130,9 @@ def test_a_bit_identical_refactor_migrates_and_verify_checks_the_ledger(tmp_path
                  " inv_sigma_ij)")
     stale = _loosejam(work, "verify", "--n", "0")
     assert stale.returncode == 1 and "STALE" in stale.stdout, stale.stdout + stale.stderr
-    done = _loosejam(work, "migrate", "--jobs", "2")
+    # one worker: this first migration compiles every kernel of the copy, and two
+    # workers would each compile them all (the refusal tests below run two)
+    done = _loosejam(work, "migrate")
     assert done.returncode == 0, done.stdout + done.stderr[-3000:]
     assert "all agree; ledger entry 1" in done.stdout
     entries = read_ledger(work / "results" / "packings")
@@ -181,7 +183,7 @@ def test_a_change_of_the_bits_makes_migrate_refuse_and_change_nothing(tmp_path, 
                                                                       new):
     work = _copy(tmp_path, archive_dir, package_dir, file, old, new)
     before = _files(work)
-    done = _loosejam(work, "migrate")
+    done = _loosejam(work, "migrate", "--jobs", "2")  # the first mismatch cancels the rest
     assert done.returncode == 1, done.stdout + done.stderr[-3000:]
     line = done.stdout.strip().splitlines()[-1]
     assert "REFUSED" in line and "re-jams differently" in line and "nothing changed" in line

@@ -5,9 +5,9 @@ first seed, X_s in {0, 0.1}: two jam jobs) twice through
 ``--executor slurm`` with ``profiles/slurm``, its two SITE values filled in for this
 cluster: first the default target with a fault, jam jobs asking for less memory
 than Python needs, so that SLURM kills them (theory, which needs no packing, still
-completes); then, after ``--unlock``, the dataset results_ci/phi_rcp.nc without the
-fault: the grouped jam jobs and the aggregate (the rules after it are single jobs
-like theory, and each DAG level costs a poll cycle). The faulty run submits jam jobs
+completes); then, after ``--unlock``, the two packings without the fault, as one
+group job (the rules after jam are single jobs like theory, and each DAG level costs
+a poll cycle and two Snakefile parses). The faulty run submits jam jobs
 one by one: for a group job Snakemake drops the executor's message that names the
 SLURM state. The tests read what each run left in sacct and in results_ci/, and
 compare with the session's local run.
@@ -171,8 +171,17 @@ def runs(cluster, ci_local_run, tmp_path_factory) -> Runs:
     # A killed run leaves the lock behind (spec pitfall); unlocking is harmless here.
     unlock = snakemake(workdir, "--unlock", *CI)
     assert unlock.returncode == 0, unlock.stderr[-3000:]
-    rerun = _run_on_slurm(workdir, *grouped, targets=("results_ci/phi_rcp.nc",))
+    rerun = _run_on_slurm(workdir, *grouped, targets=tuple(
+        str(p.relative_to(ci_local_run.workdir)) for p in _slice_packings(ci_local_run.workdir)))
     return Runs(workdir, fault, after_fault, rerun)
+
+
+def _slice_packings(workdir: Path) -> list[Path]:
+    """The packing files of the slice in ``workdir``'s results_ci (keyed like the
+    local run's: the same job specs)."""
+    packings = workdir / "results_ci" / "packings"
+    return sorted(path for stem in ("Rr~1.0_Xs~0.0_seed~1", "Rr~0.85_Xs~0.1_seed~1")
+                  for path in packings.glob(f"*/n~256_{stem}_*.nc"))
 
 
 def _jobs_of_rule(run: SlurmRun, rule: str) -> list[dict]:
@@ -204,7 +213,7 @@ def test_the_rerun_completes_without_redoing_finished_jobs(runs):
     assert "results_ci/theory.nc" in runs.after_fault
     assert [j["State"] for j in _jobs_of_rule(runs.fault, "theory")] == ["COMPLETED"]
     assert _jobs_of_rule(rerun, "theory") == []
-    assert job_counts(rerun.output) == {"jam": JAM_POINTS, "aggregate": 1}
+    assert job_counts(rerun.output) == {"jam": JAM_POINTS}
     after = _outputs(runs.workdir)
     for path, stamp in runs.after_fault.items():
         assert after[path] == stamp, f"{path} was redone"
@@ -225,13 +234,14 @@ def test_every_jam_job_ran_as_a_completed_slurm_job_step_grouped_in_one_submissi
 
 
 def test_slurm_and_local_runs_give_identical_phi_j(runs, ci_local_run):
-    with xr.open_dataset(runs.workdir / "results_ci" / "phi_rcp.nc") as ds:
-        slurm = ds.phi_j.load()
-    assert slurm.dims == ci_local_run.phi_j.dims
-    assert slurm.seed.values.tolist() == [1] and slurm.Xs.values.tolist() == [0.0, 0.1]
-    local = ci_local_run.phi_j.sel({name: slurm[name] for name in slurm.dims})
-    assert int(slurm.notnull().sum()) == 4  # the mono packing fills X_s = 0 and R_r = 1
-    np.testing.assert_array_equal(slurm.values, local.values)  # bit for bit
+    slurm = _slice_packings(runs.workdir)
+    assert [p.name for p in slurm] == [p.name for p in _slice_packings(ci_local_run.workdir)]
+    for path in slurm:  # each file's phi_j(Rr, Xs, seed), one value
+        with xr.open_dataset(path) as ds:
+            value = ds.phi_j.load()
+        local = ci_local_run.phi_j.sel({name: value[name] for name in value.dims})
+        assert np.isfinite(value.values).all()
+        np.testing.assert_array_equal(value.values, local.values)  # bit for bit
 
 
 def test_every_key_of_the_slurm_profile_is_documented():

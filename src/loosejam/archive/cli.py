@@ -71,6 +71,8 @@ def add_parser(sub) -> None:
                                "(0: ledger and keys only; default 2)")
     verify_p.add_argument("--entry", type=_positive, default=None,
                           help="re-jam every packing ledger entry ENTRY re-jammed instead")
+    verify_p.add_argument("--jobs", type=_positive, default=1,
+                          help="re-jams in parallel (default 1)")
     migrate_p = actions.add_parser(
         "migrate", help="move packings of older keys to the current code after a "
                         "verified re-jam sample")
@@ -95,7 +97,7 @@ def main(args) -> int:
     try:
         config = check_workflow_config(load_workflow_config(args.configfile))
         if args.action == "verify":
-            return verify(config, n=args.n, entry=args.entry)
+            return verify(config, n=args.n, entry=args.entry, jobs=args.jobs)
         if args.action == "migrate":
             return migrate(config, jobs=args.jobs, dry_run=args.dry_run)
         prune(config, dry_run=args.dry_run)

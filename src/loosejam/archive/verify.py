@@ -17,6 +17,8 @@ import sys
 import tempfile
 import time
 from collections.abc import Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
@@ -75,49 +77,70 @@ def _named_correctly(packing: Packing, moved: Mapping[str, tuple[int, dict]]) ->
     return None
 
 
-def _rejam_compare(packings: Sequence[Packing], recorded: Mapping[str, str],
-                   out) -> tuple[int, list[str]]:
-    """Re-jam each packing into a temporary folder and compare with its archived files
-    (and with ``recorded`` content digests, by name, where given)."""
+def _rejam_into(packing: Packing, folder: str) -> list[Path]:
+    """Re-jam ``packing`` below ``folder``; the fresh files (a pool worker's task)."""
     from ..workflow.job import run_job
 
+    fresh = [Path(folder) / path.parent.name / path.name for path in packing.paths]
+    run_job(packing.inputs["job"], fresh, attrs=packing.attrs(), summary=())
+    return fresh
+
+
+def _rejam_compare(packings: Sequence[Packing], recorded: Mapping[str, str],
+                   out, jobs: int = 1) -> tuple[int, list[str]]:
+    """Re-jam each packing into a temporary folder (``jobs`` at a time) and compare with
+    its archived files (and with ``recorded`` content digests, by name, where given),
+    in the order given; the first mismatch cancels the re-jams not yet started."""
     roundoff = []
-    with tempfile.TemporaryDirectory(prefix="loosejam-verify-") as tmp:
-        for p in packings:
-            fresh = [Path(tmp) / path.parent.name / path.name for path in p.paths]
-            run_job(p.inputs["job"], fresh, attrs=p.attrs(), summary=())
+    with tempfile.TemporaryDirectory(prefix="loosejam-verify-") as tmp, (
+            ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else nullcontext()) as pool:
+        if pool is None:  # in this process, one after another
+            fresh_sets = (_rejam_into(p, tmp) for p in packings)
+        else:
+            futures = [pool.submit(_rejam_into, p, tmp) for p in packings]
+            fresh_sets = (future.result() for future in futures)
+        for p, fresh in zip(packings, fresh_sets, strict=True):
             result, found = compare_sets(p.paths, fresh)
+            want = recorded.get(p.name)
             if result == "differs":
                 more = f" (+{len(found) - 3} more)" if len(found) > 3 else ""
-                print(f"archive verify: MISMATCH {p.paths[0]}: {'; '.join(found[:3])}{more}",
-                      file=out)
-                return 1, roundoff
-            want = recorded.get(p.name)
-            if want is not None and result == "bit for bit" and \
+                message = f"MISMATCH {p.paths[0]}: {'; '.join(found[:3])}{more}"
+            elif want is not None and result == "bit for bit" and \
                     content_digest(fresh[0]) != want:
-                print(f"archive verify: MISMATCH {p.name}: re-jams to content "
-                      f"{content_digest(fresh[0])}, the ledger records {want}", file=out)
-                return 1, roundoff
-            if result == "round-off":
-                roundoff.append(f"{p.name}: " + " ".join(d.split(" archived")[0]
-                                                         for d in found))
+                message = (f"MISMATCH {p.name}: re-jams to content "
+                           f"{content_digest(fresh[0])}, the ledger records {want}")
+            else:
+                if result == "round-off":
+                    roundoff.append(f"{p.name}: " + " ".join(d.split(" archived")[0]
+                                                             for d in found))
+                continue
+            if pool is not None:
+                pool.shutdown(wait=True, cancel_futures=True)
+            print(f"archive verify: {message}", file=out)
+            return 1, roundoff
     return 0, roundoff
 
 
 def verify(config: Mapping[str, Any], n: int = 2, entry: int | None = None,
-           out=sys.stdout) -> int:
+           out=sys.stdout, jobs: int = 1) -> int:
     """The drift guard and ledger check (module docstring). Prints one line.
+
+    ``jobs``: re-jams run in parallel processes (1: one after another, here); the
+    comparisons and the line do not depend on it.
 
     Returns 0 when everything checked agrees, or when no needed packing is archived and
     there is no ledger (a run computes them); 1 for a broken ledger, a file that is not
     what its name says, a re-jam that differs, or an archive left behind by the code
     (files of older keys only: run ``loosejam archive migrate``). Raises ConfigError
-    for an invalid config, ValueError for a negative ``n`` or an unknown ``entry``.
+    for an invalid config, ValueError for a negative ``n``, ``jobs`` < 1 or an unknown
+    ``entry``.
     """
     from ..config import validate_config
 
     if n < 0:
         raise ValueError(f"--n must be >= 0, got {n}")
+    if jobs < 1:
+        raise ValueError(f"--jobs must be >= 1, got {jobs}")
     config = validate_config(config)
     packings = current_packings(config)
     packings_dir = Path(config["output_dir"]) / "packings"
@@ -159,7 +182,7 @@ def verify(config: Mapping[str, Any], n: int = 2, entry: int | None = None,
         wanted = {r["packing"]: r["content"] for r in record}
     else:
         chosen, wanted = _choose(valid, n), {}
-    status, roundoff = _rejam_compare(chosen, wanted, out)
+    status, roundoff = _rejam_compare(chosen, wanted, out, jobs=jobs)
     if status:
         return status
     how = "bit for bit identical" if not roundoff else (
