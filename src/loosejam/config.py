@@ -45,8 +45,15 @@ def _schema_text() -> str:
     return schema_path().read_text()
 
 
-def _schema() -> dict[str, Any]:
+@functools.lru_cache(maxsize=1)
+def _parsed_schema() -> dict[str, Any]:
     return yaml.safe_load(_schema_text())
+
+
+def _schema() -> dict[str, Any]:
+    # parsed once per process (a YAML parse costs ~0.1 s and a workflow asks dozens of
+    # times); a copy each time, as callers may fill in or edit what they get
+    return copy.deepcopy(_parsed_schema())
 
 
 def settings_schema() -> dict[str, Any]:
