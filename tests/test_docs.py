@@ -150,7 +150,7 @@ def ci_command() -> str:
     commands = [ln.strip() for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
     (command,) = [c for c in commands if c.startswith("python3 -m venv")]
     after = commands[commands.index(command) + 1:]
-    assert after == ["loosejam archive verify --n 5"], after
+    assert after == ["loosejam archive verify --n 5 --jobs 2"], after
     return command
 
 
