@@ -2,6 +2,7 @@
 # A single-node Slurm with accounting, for testing the pipeline's SLURM profile against
 # a real scheduler (tests/slurm/test_slurm.py). Debian packages, no systemd, root.
 #
+#   tests/slurm/cluster.sh install  install what is missing (CI runs it in the background)
 #   tests/slurm/cluster.sh up       install what is missing, start what is not running
 #   tests/slurm/cluster.sh down     stop the daemons this script started (pid files)
 #   tests/slurm/cluster.sh status   what runs; exit 0 when the node takes jobs
@@ -65,6 +66,16 @@ wait_for() {
 }
 
 install_packages() {
+    # One installer at a time: `up` waits here for a background `install` to finish
+    # (CI overlaps it with pip), then finds nothing missing. The lock's descriptor is
+    # closed before any daemon starts (a daemon would inherit it and hold the lock).
+    exec 9>"$DIR/log/install.lock"
+    flock 9
+    install_missing
+    exec 9>&-
+}
+
+install_missing() {
     local missing=()
     for exe in munged mariadbd slurmdbd slurmctld slurmd sbatch sacct sacctmgr; do
         command -v "$exe" >/dev/null || missing+=("$exe")
@@ -271,10 +282,20 @@ start_slurmd() {
     wait_for 60 "node $HOST" node_idle
 }
 
-up() {
+need_root() {
     (( EUID == 0 )) \
         || die 77 "needs root: it installs packages and starts daemons as munge, mysql, slurm"
     mkdir -p "$DIR/log"
+}
+
+install_only() {
+    need_root
+    install_packages
+    log "install: ${PACKAGES[*]} present"
+}
+
+up() {
+    need_root
     install_packages
     make_dirs
     write_configs
@@ -352,9 +373,10 @@ env_lines() {
 }
 
 case ${1:-} in
+    install) install_only ;;
     up) up ;;
     down) down ;;
     status) status ;;
     env) env_lines ;;
-    *) die 2 "usage: $0 up|down|status|env" ;;
+    *) die 2 "usage: $0 install|up|down|status|env" ;;
 esac
