@@ -21,36 +21,6 @@ os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache" / _digest.hex
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 
-#: The slowest test files, slowest first (seconds of one worker, `pytest --durations=0`
-#: on a 2-core machine). The two workers take whole files in this order and the rest
-#: after them in collection order, so the run ends on short files instead of one worker
-#: finishing a two-minute file while the other idles. A file missing here only runs later.
-SLOWEST_FIRST = (
-    "test_migrate.py", "test_archive.py", "test_interrupt_pipeline.py", "test_pipeline.py",
-    "slurm/test_slurm.py", "test_accuracy_pipeline.py", "test_robustness_pipeline.py",
-    "dem/test_friction.py", "test_finite_size_pipeline.py", "test_doc_commands.py",
-    "test_reproduction.py", "test_friction_pipeline.py", "test_bad_input.py",
-    "test_polydisperse_pipeline.py", "test_cf.py", "test_config.py",
-    "jamming/test_protocols.py", "figures/test_figures.py", "jamming/test_registry.py",
-    "jamming/test_friction_protocol.py", "dem/test_scene.py", "jamming/test_bench_md.py",
-    "test_cli.py", "jamming/test_dynamic.py",
-)
-
-
-def pytest_collection_modifyitems(items):
-    """Order the collected tests by file as :data:`SLOWEST_FIRST` says (a stable sort:
-    every worker collects the same order, and tests keep theirs within a file)."""
-    rank = {name: k for k, name in enumerate(SLOWEST_FIRST)}
-    tests = Path(__file__).resolve().parent
-
-    def key(item):
-        path = Path(str(item.fspath)).resolve()
-        name = path.relative_to(tests).as_posix() if path.is_relative_to(tests) else ""
-        return rank.get(name, len(rank))
-
-    items.sort(key=key)
-
-
 @dataclass(frozen=True)
 class LocalRun:
     """The reduced workflow (tests/config_ci.yaml), run locally once per session."""

@@ -10,6 +10,7 @@ a hand-edited ledger entry fails ``verify``.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import shutil
@@ -80,8 +81,37 @@ def archive_dir(tmp_path_factory) -> Path:
 def package_dir(tmp_path_factory) -> Path:
     """One folder the tests put their edited package copy in, one after another (the
     file's tests run on one worker): numba's cache is per source path, so kernels of
-    unedited files compile once for the whole file, not once per test."""
-    return tmp_path_factory.mktemp("package")
+    unedited files compile once for the whole file, not once per test. Its cache
+    starts as a copy of this session's (:func:`_seed_numba_cache`)."""
+    folder = tmp_path_factory.mktemp("package")
+    _seed_numba_cache(folder / "numba", folder / "src" / "loosejam")
+    return folder
+
+
+def _numba_cache_subpath(source_folder: Path) -> str:
+    """The folder numba (0.5x-0.6x) caches a source folder's kernels in, below
+    NUMBA_CACHE_DIR: the folder's name and the SHA-1 of its absolute path."""
+    return f"{source_folder.name}_{hashlib.sha1(str(source_folder).encode()).hexdigest()}"
+
+
+def _seed_numba_cache(cache: Path, copy: Path) -> None:
+    """Copy this session's compiled kernels to where numba looks for those of the
+    package copy at ``copy`` (cache folder ``cache``).
+
+    numba finds a kernel's cache by its source folder's path and accepts it when the
+    source file's content hash matches: the copy's unedited files load the session's
+    kernels instead of compiling them all again (~100 s on CI), an edited file's
+    kernels compile. As within this file before, a kernel cached in another file keeps
+    the code of the callee it was compiled with (numba tracks no dependencies): the
+    edits here are in forces.py, whose force kernels the dynamics calls from Python.
+    Where numba names its folders otherwise nothing is found and everything compiles.
+    """
+    session = Path(os.environ.get("NUMBA_CACHE_DIR", "/nonexistent"))
+    for folder in [PACKAGE, *sorted(p for p in PACKAGE.rglob("*") if p.is_dir())]:
+        compiled = session / _numba_cache_subpath(folder)
+        if compiled.is_dir():
+            target = cache / _numba_cache_subpath(copy / folder.relative_to(PACKAGE))
+            shutil.copytree(compiled, target, dirs_exist_ok=True)
 
 
 def _copy(tmp_path: Path, archive_dir: Path, package_dir: Path, file: str = "",
@@ -130,8 +160,8 @@ def test_a_bit_identical_refactor_migrates_and_verify_checks_the_ledger(tmp_path
                  " inv_sigma_ij)")
     stale = _loosejam(work, "verify", "--n", "0")
     assert stale.returncode == 1 and "STALE" in stale.stdout, stale.stdout + stale.stderr
-    # one worker: this first migration compiles every kernel of the copy, and two
-    # workers would each compile them all (the refusal tests below run two)
+    # one worker: this first migration compiles the copy's kernels that the session's
+    # cache lacks, and two workers would each compile them (the refusal tests run two)
     done = _loosejam(work, "migrate")
     assert done.returncode == 0, done.stdout + done.stderr[-3000:]
     assert "all agree; ledger entry 1" in done.stdout
