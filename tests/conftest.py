@@ -1,9 +1,13 @@
 """Test-wide settings: numba's cache lives in the workflow's git-ignored folder and
 numba stays single-threaded (the machine has 2 cores; tests must not oversubscribe).
-One session fixture: the reduced workflow run locally (pipeline and SLURM tests)."""
+One session fixture: the reduced workflow run locally (pipeline and SLURM tests),
+once per session however many xdist workers ask for it."""
 
+import fcntl
 import hashlib
+import json
 import os
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,10 +35,34 @@ class LocalRun:
 
 
 @pytest.fixture(scope="session")
-def ci_local_run(tmp_path_factory) -> LocalRun:
-    """The local run that the pipeline tests use and the SLURM run is compared with."""
-    workdir = workflow_copy(tmp_path_factory.mktemp("workflow"))
-    done = snakemake(workdir, "--cores", "2", *CI)
-    assert done.returncode == 0, done.stderr[-3000:]
+def ci_local_run(tmp_path_factory, worker_id) -> LocalRun:
+    """The local run that the pipeline tests use and the SLURM run is compared with.
+
+    Run once per pytest session: under xdist the first worker to ask builds it in the
+    workers' shared base folder (a lock keeps the other waiting), and every worker,
+    the builder too, takes its own copy (tests edit and rerun it), so the pristine run
+    is never touched. Copies keep mtimes, so Snakemake sees the copy up to date."""
+    if worker_id == "master":  # no xdist: one process, no sharing
+        workdir = workflow_copy(tmp_path_factory.mktemp("workflow"))
+        done = snakemake(workdir, "--cores", "2", *CI)
+        assert done.returncode == 0, done.stderr[-3000:]
+        return _local_run(workdir, done.stdout)
+    shared = tmp_path_factory.getbasetemp().parent / "ci_local_run"
+    with open(f"{shared}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (shared / "done.json").exists():
+            pristine = workflow_copy(shared / "workflow")
+            done = snakemake(pristine, "--cores", "2", *CI)
+            (shared / "done.json").write_text(json.dumps(
+                {"returncode": done.returncode, "stdout": done.stdout,
+                 "stderr": done.stderr[-3000:]}))
+    done = json.loads((shared / "done.json").read_text())
+    assert done["returncode"] == 0, done["stderr"]
+    workdir = tmp_path_factory.mktemp("workflow")
+    shutil.copytree(shared / "workflow", workdir, symlinks=True, dirs_exist_ok=True)
+    return _local_run(workdir, done["stdout"])
+
+
+def _local_run(workdir: Path, stdout: str) -> LocalRun:
     with xr.open_dataset(workdir / "results_ci" / "phi_rcp.nc") as ds:
-        return LocalRun(workdir, ds.phi_j.load(), done.stdout)
+        return LocalRun(workdir, ds.phi_j.load(), stdout)

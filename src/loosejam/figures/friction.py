@@ -23,6 +23,8 @@ import xarray as xr
 from .style import FULL_WIDTH, PALETTE, house_style, provenance_from_attrs, save
 
 MARKERS = "osD^v<>"
+#: legends under their panels: every corner of every panel holds data.
+BELOW = dict(loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=2, frameon=False)
 #: where mu = 0 sits on the logarithmic mu axis.
 MU_ZERO = 1e-4
 
@@ -32,7 +34,7 @@ def _mu_axis(mu: np.ndarray) -> np.ndarray:
 
 
 def figure_friction(ds: xr.Dataset):
-    """The two-panel figure of a friction dataset (module docstring).
+    """The three-panel figure of a friction dataset (module docstring).
 
     Raises KeyError if a variable of the layout (phi_j_mean, phi_j_sem,
     z_backbone_mean, z_backbone_sem, silbert_phi_c, silbert_z_c, theory_phi_mono,
@@ -43,7 +45,7 @@ def figure_friction(ds: xr.Dataset):
     mu = _mu_axis(ds.mu.values.astype(float))
     mono = ds.isel(point=0)
     with house_style():
-        fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(FULL_WIDTH, 0.36 * FULL_WIDTH))
+        fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(FULL_WIDTH, 0.46 * FULL_WIDTH))
         zx = ax.twinx()
         have = np.isfinite(mono.phi_j_mean.values)
         ax.errorbar(mu[have], mono.phi_j_mean.values[have], yerr=mono.phi_j_sem.values[have],
@@ -61,8 +63,7 @@ def figure_friction(ds: xr.Dataset):
         zx.set_ylabel(r"$z_J$ (backbone)", color=PALETTE[1])
         lines = ax.get_legend_handles_labels()
         zlines = zx.get_legend_handles_labels()
-        ax.legend(lines[0] + zlines[0], lines[1] + zlines[1], fontsize="x-small",
-                  frameon=False, loc="lower left")
+        ax.legend(lines[0] + zlines[0], lines[1] + zlines[1], fontsize="x-small", **BELOW)
         ax.set_title("(a) mono", loc="left")
         paper = float(ds.attrs.get("paper_delta", -1.7e-3))
         bx.axhspan(paper * 1.1, paper * 0.9, color="0.85", lw=0, label="paper's valley")
@@ -78,7 +79,7 @@ def figure_friction(ds: xr.Dataset):
         bx.set_xscale("log")
         bx.set_xlabel(r"friction coefficient $\mu$")
         bx.set_ylabel(r"$\Delta$ $\pm$ 1 SE")
-        bx.legend(fontsize="x-small", frameon=False)
+        bx.legend(fontsize="x-small", **BELOW)
         bx.set_title("(b) binary against mono", loc="left")
         theory = np.isfinite(ds.theory_phi_mono.values)
         cx.plot(mu[theory], ds.theory_phi_mono.values[theory], "-x", ms=4, lw=0.8,
@@ -96,10 +97,11 @@ def figure_friction(ds: xr.Dataset):
                     ms=4, color=PALETTE[(a + 1) % len(PALETTE)],
                     label=f"theory $\\Delta$ ({float(p.size_ratio):g}, {float(p.x_small):g})")
         dx.set_ylabel(r"theory $\Delta$")
+        dx.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
         handles = cx.get_legend_handles_labels()
         dhandles = dx.get_legend_handles_labels()
         cx.legend(handles[0] + dhandles[0], handles[1] + dhandles[1], fontsize="x-small",
-                  frameon=False, loc="lower left")
+                  **{**BELOW, "ncol": 1})
         cx.set_title("(c) theory with measured $z_J$", loc="left")
         fig.tight_layout()
     return fig
