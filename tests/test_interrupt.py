@@ -138,3 +138,26 @@ def test_mark_complete_removes_the_marker_snakemake_wrote(tmp_path, output):
     assert sorted(p.name for p in incomplete.iterdir()) == ["b3RoZXI="]  # '@' dirs gone
     assert not mark_complete(output, tmp_path)
     assert not mark_complete(output, tmp_path / "not-a-workdir")
+
+
+def test_a_warm_up_that_diverges_does_not_fail_the_job(capsys):
+    # The frictional protocol with doubled damping (the friction study's double_damping
+    # variant at mu = 0.1): stable for the job's d = 1 spheres (gamma_rot dt / (2 I) =
+    # 1.0), unstable for the warm-up's d = 0.8 ones (1.56): the 32-sphere warm-up blows
+    # up. It used to fail every such job in seconds; now it reports one line and returns.
+    from loosejam.interrupt import warm_kernels
+    from loosejam.jamming import jam_packing, settings_for
+
+    simulation = {"protocol": "friction", "law": "hertz",
+                  "protocol_settings": {"friction_mu": 0.1, "friction_gamma": 0.4}}
+    settings = settings_for({**simulation["protocol_settings"], "law": "hertz",
+                             "protocol": "friction"})
+    with pytest.raises(ValueError, match="positions must be finite"):
+        jam_packing(0.8, 0.5, 0, 32, settings, progress=None)  # the warm-up's packing
+    warm_kernels(simulation)
+    err = capsys.readouterr().err
+    assert "the 32-sphere warm-up failed (positions must be finite)" in err
+    assert err.count("\n") == 1
+    # a bad simulation is still an error of the job, not of the warm-up
+    with pytest.raises(ValueError):
+        warm_kernels({**simulation, "protocol_settings": {"friction_mu": -1.0}})

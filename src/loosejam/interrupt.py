@@ -166,6 +166,13 @@ def warm_kernels(simulation=None) -> None:
     job spec's section with protocol, law, protocol_settings; protocol ``paper_md`` is
     the damped compression; None: the defaults), so that the job's own CPU time
     (``cpu=``) counts no compilation.
+
+    The warm-up only compiles: if its packing fails (ValueError or FloatingPointError,
+    e.g. a damping that is stable for the job's spheres but not for the warm-up's
+    smaller ones, d = 0.8: the explicit rotational damping needs gamma_rot dt / (2 I)
+    <= 1, I = d^2 / 10), one line goes to stderr and the job runs anyway; whatever the
+    warm-up did not compile, the job compiles (and counts) itself. A job that fails
+    the same way still fails, in its own run.
     """
     from .jamming import jam_packing, settings_for
 
@@ -176,7 +183,11 @@ def warm_kernels(simulation=None) -> None:
         settings = settings_for({
             **simulation["protocol_settings"], "law": simulation["law"],
             "protocol": "paper_md_z6" if protocol == "paper_md" else protocol})
-    jam_packing(0.8, 0.5, 0, 32, settings, progress=None)
+    try:
+        jam_packing(0.8, 0.5, 0, 32, settings, progress=None)
+    except (ValueError, FloatingPointError) as error:
+        print(f"loosejam warm: the 32-sphere warm-up failed ({error}); the job compiles "
+              "what it needs itself", file=sys.stderr)
 
 
 def write_files(outs, compute: Callable[..., Any], *args: Any, warm=None, summary=None,
