@@ -236,8 +236,8 @@ def test_readme_verdict_table_is_the_committed_robustness_table():
     assert "10 seeds per point" in text[:3000]
 
 
-def _signed(value: float) -> str:
-    s = _short(value)
+def _signed(value: float, digits: int = 1) -> str:
+    s = _short(value, digits)
     return s if s.startswith("-") else "+" + s
 
 
@@ -308,3 +308,61 @@ def test_verdict_friction_tables_are_the_committed_friction_study():
                        .split())
     for quoted in at_one:
         assert quoted in verdict, f"README verdict lacks the friction Delta {quoted!r}"
+
+
+def finite_size_rows(path: Path = ROOT / "results" / "finite_size.nc") -> list[str]:
+    """The table rows docs/verdict.md ("Finite size") quotes from the committed
+    finite-size study: phi_J, s.d. and Delta per (point, N); the fits per point; the cost
+    per N. ``python -c "from tests.test_docs import finite_size_rows;
+    print(*finite_size_rows(), sep='\\n')"`` prints them."""
+    import xarray as xr
+
+    rows = []
+    with xr.open_dataset(path) as ds:
+        names = [f"({float(r):.3g}, {float(x):g})" for r, x in
+                 zip(ds.size_ratio.values, ds.x_small.values, strict=True)]
+        for k, name in enumerate(names):
+            for n in ds.n_particles.values:
+                p = ds.isel(point=k).sel(n_particles=n)
+                delta = ("" if k == 0 else
+                         f"{_signed(float(p.delta), 2)} +- {_short(float(p.delta_err))}")
+                rows.append(f"| {name} | {int(n)} | {int(p.n_ok)} | "
+                            f"{float(p.phi_j_mean):.5f} +- {_short(float(p.phi_j_sem))} | "
+                            f"{_short(float(p.phi_j_sd))} | {delta} |")
+        for k, name in enumerate(names):
+            p = ds.isel(point=k)
+            delta = ("" if k == 0 else
+                     f"{_signed(float(p.delta_inf), 2)} +- {_short(float(p.delta_inf_err))}")
+            rows.append(f"| {name} | {float(p.phi_inf):.5f} +- {_short(float(p.phi_inf_err))} | "
+                        f"{delta} | {float(p.sd_exponent):.2f} +- {float(p.sd_exponent_err):.2f} | "
+                        f"{_short(float(p.n_paper_scatter))} +- "
+                        f"{_short(float(p.n_paper_scatter_err))} |")
+        for n in ds.n_particles.values:
+            p = ds.sel(n_particles=n)
+            rows.append(f"| {int(n)} | {float(p.cpu_seconds_median):.3g} | "
+                        f"{_short(float(p.force_evaluations_median), 2)} | "
+                        f"{float(p.peak_memory_mb_max):.0f} |")
+    return rows
+
+
+def test_verdict_finite_size_tables_are_the_committed_finite_size_study():
+    # docs/verdict.md quotes results/finite_size.nc (written by `snakemake finite_size`):
+    # every row of its three tables, so a rerun with stale docs fails here. The study is
+    # the issue's design, complete: >= 10 seeds up to N = 5000, 6 at 10000 and 20000, 4 at
+    # 50000, every seed ok; the README's one line quotes phi_inf +- SE of mono and
+    # Delta_inf of (0.9, 0.1).
+    import xarray as xr
+
+    with xr.open_dataset(ROOT / "results" / "finite_size.nc") as ds:
+        need = {500: 10, 1000: 10, 2000: 10, 5000: 10, 10000: 6, 20000: 6, 50000: 4}
+        for n, seeds in need.items():
+            assert int(ds.n_ok.sel(n_particles=n).min()) >= seeds, (n, ds.n_ok.values)
+        quoted = [f"{float(ds.phi_inf[0]):.5f} +- {_short(float(ds.phi_inf_err[0]))}",
+                  f"{_signed(float(ds.delta_inf[1]), 2)} +- {_short(float(ds.delta_inf_err[1]))}"]
+    text = (ROOT / "docs" / "verdict.md").read_text().split("## Finite size", 1)[1]
+    for row in finite_size_rows():
+        assert row in text, f"docs/verdict.md lacks the finite-size row {row!r}"
+    verdict = " ".join(README.read_text().split("## Verdict", 1)[1].split("\n## ", 1)[0]
+                       .split())
+    for number in quoted:
+        assert number in verdict, f"README verdict lacks the finite-size number {number!r}"
