@@ -339,7 +339,9 @@ def finite_size_rows(path: Path = ROOT / "results" / "finite_size.nc") -> list[s
                         f"{_short(float(p.n_paper_scatter_err))} |")
         for n in ds.n_particles.values:
             p = ds.sel(n_particles=n)
-            rows.append(f"| {int(n)} | {float(p.cpu_seconds_median):.3g} | "
+            cpu = float(p.cpu_seconds_median)
+            cpu_text = f"{cpu:.3g}" if cpu < 100 else f"{cpu:.0f}"  # no 1.91e+03
+            rows.append(f"| {int(n)} | {cpu_text} | "
                         f"{_short(float(p.force_evaluations_median), 2)} | "
                         f"{float(p.peak_memory_mb_max):.0f} |")
     return rows
